@@ -7,5 +7,7 @@ namespace ismc::app {
 void register_model(CLI::App& app);
 void register_dynamics(CLI::App& app);
 void register_ik(CLI::App& app);
+void register_simulate(CLI::App& app);
+void register_compare(CLI::App& app);
 
 }  // namespace ismc::app

@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
   ismc::app::register_model(app);
   ismc::app::register_dynamics(app);
   ismc::app::register_ik(app);
+  ismc::app::register_simulate(app);
+  ismc::app::register_compare(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

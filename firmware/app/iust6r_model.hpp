@@ -43,8 +43,12 @@ constexpr float deg_to_float_rad(double deg) noexcept {
   return static_cast<float>(deg * k);
 }
 
-/// The model parameters in float (standard DH, gravity -9.81 m/s^2 along z0, no payload, no armature or
-/// friction: none is published).
+/// Mechanical time constant of every gearmotor (s): armature = tau_m u_s / w_nl, computed in double as on the
+/// host and then rounded (docs/models.md).
+inline constexpr double kIust6rMotorTimeConstant = 0.01;
+
+/// The model parameters in float (standard DH, gravity -9.81 m/s^2 along z0, no payload, no friction: none is
+/// published; the armature derived from kIust6rMotorTimeConstant).
 inline ModelParams<float, 6> iust6r_params() noexcept {
   ModelParams<float, 6> p;
   p.convention = DhConvention::standard;
@@ -65,6 +69,7 @@ inline ModelParams<float, 6> iust6r_params() noexcept {
     l.qd_limit = static_cast<float>(w.wnl);
     l.stall_torque = static_cast<float>(w.us);
     l.no_load_speed = static_cast<float>(w.wnl);
+    l.armature = static_cast<float>(kIust6rMotorTimeConstant * w.us / w.wnl);
   }
   return p;
 }

@@ -21,7 +21,11 @@
 // of travel), tightened where links collide:
 // q2 <= 45 deg (the stretched arm, reach 0.621 m, would reach the mounting plane 0.438 m below the shoulder),
 // |q3|, |q4| <= 135 deg (folded links touch), q5 <= 45 deg (at 90 deg the tool axis lies along link 4).
-// Speed limits: qd_limit = w_nl. Armature and friction are not published: zero.
+// Speed limits: qd_limit = w_nl. Friction is not published: zero. Armature (reflected rotor inertia G^2 J_m)
+// is not published either; it is derived from a motor mechanical time constant tau_m = 10 ms, which is
+// G^2 J_m / (u_s / w_nl) whatever the gear: armature = tau_m u_s / w_nl (docs/models.md). Without it the
+// wrist's inertia (4e-5 kg m^2) against its back-EMF damping u_s / w_nl makes the sampled eq. (4.1) clip
+// unstable at a 1 ms sample.
 #include "builtin_models.hpp"
 
 namespace ismc::builtin {
@@ -29,6 +33,7 @@ namespace ismc::builtin {
 RobotDescription iust6r() {
   constexpr double pi = 3.14159265358979323846;
   constexpr double deg = pi / 180.0;
+  constexpr double kMechanicalTimeConstant = 0.01;  // s, of each gearmotor (armature = tau_m u_s / w_nl)
   struct Row {
     double a, d, alpha_deg;            // Table 1 (mm converted to m)
     double us, wnl;                    // Table 4
@@ -69,6 +74,7 @@ RobotDescription iust6r() {
     l.qd_limit = w.wnl;
     l.stall_torque = w.us;
     l.no_load_speed = w.wnl;
+    l.armature = kMechanicalTimeConstant * w.us / w.wnl;
     r.links.push_back(l);
   }
   return r;

@@ -337,7 +337,8 @@ TEST(ClosedLoop, PdGravityDecreasesTheEnergy6R) {
   const Model<double, 6> model = Arm6::model();
   Data<double, 6> data(model);
   const VecN<double, 6> m = mass_matrix(model, data, Arm6::target()).diagonal();
-  pd_gravity_decreases_the_energy<Arm6>(100.0 * m, 10.0 * m, 10.0);
+  // 4 s: long enough for sigma t > 5, short enough that V stays far above its rounding floor (about 1e-25).
+  pd_gravity_decreases_the_energy<Arm6>(100.0 * m, 10.0 * m, 4.0);
 }
 
 // ---------------------------------------------------------------------------------------------------------

@@ -218,6 +218,8 @@ TYPED_TEST(ControllerProperties, MatchesAnIndependentEvaluationOfItsLaw) {
   for (int trial = 0; trial < 50; ++trial) {
     const typename TestFixture::In in = this->random_input(trial < 25 ? 0.05 : 2.0);
     typename TestFixture::Out out;
+    TestFixture::fill_junk(out);  // a reused output object: nothing stale may remain
+    out.flags.outside_layer = ~0u;
     ASSERT_EQ(c.update(in, out), Status::ok);
     const LawTerms<TestFixture::N> t = Law<TypeParam>::terms(p, in);
     const auto M = mass_matrix(this->model, this->data, in.q);
@@ -236,6 +238,10 @@ TYPED_TEST(ControllerProperties, MatchesAnIndependentEvaluationOfItsLaw) {
     EXPECT_LT((out.tau_eq - tau_eq).cwiseAbs().maxCoeff(), tol);
     EXPECT_LT((out.tau_corr - tau_corr).cwiseAbs().maxCoeff(), tol);
     EXPECT_LT((out.s - t.s).cwiseAbs().maxCoeff(), 1e-13 * TestFixture::scale(t.s));
+    if constexpr (!requires { p.lambda; }) {
+      EXPECT_TRUE(out.s.isZero(0.0));  // no sliding surface in PD and computed torque
+      EXPECT_EQ(out.flags.outside_layer, 0u);
+    }
     // The split is consistent to one rounding of tau.
     EXPECT_TRUE(out.flags.split_valid);
     EXPECT_LE((out.tau_eq + out.tau_corr - out.tau).cwiseAbs().maxCoeff(),

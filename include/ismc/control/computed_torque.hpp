@@ -49,8 +49,7 @@ class ComputedTorque : public detail::ControllerBase<S, N, ComputedTorqueParams<
     if (const Status st = this->accept(in, out); st != Status::ok) return st;
     const Params& p = this->params_;
     const VecN<S, N> a_fb = -(p.kp.cwiseProduct(in.q - in.q_des) + p.kd.cwiseProduct(in.qd - in.qd_des));
-    this->model_based_torque(in, in.qdd_des, a_fb, out);
-    out.s.setZero();  // no sliding surface in this law
+    this->model_based_torque(in, in.qdd_des, a_fb, out);  // s stays zero: no sliding surface in this law
     return this->finish(out);
   }
 };

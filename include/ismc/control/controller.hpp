@@ -152,6 +152,9 @@ template <typename S, int N, typename P> class ControllerBase {
     Status st = params_status_;
     if (st == Status::ok) st = check_input(in);
     if (st != Status::ok) return reject(out, st);
+    // The caller may reuse one output object: nothing of the previous sample may survive. Every law writes
+    // tau; the model-based helper writes or zeroes the split; the sliding laws overwrite s.
+    out.s.setZero();
     out.flags = ControlFlags{};
     return Status::ok;
   }

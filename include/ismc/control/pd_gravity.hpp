@@ -49,8 +49,7 @@ template <typename S, int N> class PdGravity : public detail::ControllerBase<S, 
     const Params& p = this->params_;
     out.tau_eq = gravity(this->model_, this->data_, in.q);
     out.tau_corr = -(p.kp.cwiseProduct(in.q - in.q_des) + p.kd.cwiseProduct(in.qd - in.qd_des));
-    out.tau = out.tau_eq + out.tau_corr;
-    out.s.setZero();
+    out.tau = out.tau_eq + out.tau_corr;  // s stays zero: no sliding surface in this law
     out.flags.split_valid = true;
     return this->finish(out);
   }

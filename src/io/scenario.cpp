@@ -1,0 +1,657 @@
+// Scenario files: reading and validation (docs/scenario-format.md); the reference is built by
+// scenario_reference.cpp, the run by scenario_run*.cpp.
+#include "ismc/io/scenario.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <type_traits>
+#include <utility>
+#include <variant>
+
+#include <fmt/format.h>
+
+#include "ismc/control/boundary_layer_smc.hpp"
+#include "ismc/control/computed_torque.hpp"
+#include "ismc/control/ismc.hpp"
+#include "ismc/control/pd_gravity.hpp"
+#include "ismc/control/smc.hpp"
+#include "ismc/io/errors.hpp"
+#include "ismc/io/model_file.hpp"
+#include "ismc/io/yaml_util.hpp"
+#include "ismc/model/builtin.hpp"
+#include "ismc/model/dispatch.hpp"
+#include "ismc/trajectory/paper_6r.hpp"
+#include "scenario_internal.hpp"
+
+namespace ismc {
+
+const char* to_string(ControllerType t) noexcept {
+  switch (t) {
+    case ControllerType::pd: return "pd";
+    case ControllerType::ctc: return "ctc";
+    case ControllerType::smc: return "smc";
+    case ControllerType::bl_smc: return "bl_smc";
+    case ControllerType::ismc: return "ismc";
+  }
+  return "unknown";
+}
+
+long Scenario::expected_samples() const noexcept {
+  return static_cast<long>(std::ceil(duration_s / period_s - 1e-9)) + 1;
+}
+
+namespace {
+
+using yaml::Field;
+using scenario_detail::TrajKind;
+using scenario_detail::TrajSpec;
+using scenario_detail::build_reference;
+
+// ---- overrides and the key registry -----------------------------------------------------------------------
+
+struct Override {
+  std::string text;  // the whole "key=value"
+  Field field;
+  bool used = false;
+};
+
+/// State shared by all nodes of one parse: the --set overrides (by dotted key) and, for every mapping visited,
+/// the keys it admits (to refuse an override of an unknown key with the list of known ones).
+struct Registry {
+  std::map<std::string, Override> overrides;
+  std::map<std::string, std::vector<std::string>> allowed;
+};
+
+std::string join_keys(const std::vector<std::string>& keys) {
+  std::string out;
+  for (const std::string& k : keys) out += (out.empty() ? "" : ", ") + k;
+  return out;
+}
+
+std::string child_path(const std::string& parent, std::string_view key) {
+  return parent.empty() ? std::string(key) : parent + "." + std::string(key);
+}
+
+/// A possibly absent value of the scenario at a dotted path: the override of that path if one was given,
+/// otherwise the file's value. anchor is the nearest present field, where a missing value is reported.
+class Node {
+ public:
+  Node(Registry* reg, std::string path, std::optional<Field> field, Field anchor)
+      : reg_(reg), path_(std::move(path)), field_(std::move(field)), anchor_(std::move(anchor)) {}
+
+  bool present() const noexcept { return field_.has_value() && !field_->is_null(); }
+  const Field& field() const { return *field_; }
+  const std::string& path() const noexcept { return path_; }
+
+  /// The value itself; a missing one is refused ("expected <what>, found none").
+  const Field& require(std::string_view what) const {
+    if (!present()) missing(what);
+    return *field_;
+  }
+
+  [[noreturn]] void missing(std::string_view what) const {
+    const int line = field_ ? field_->line() : anchor_.line();
+    Field(anchor_.node(), std::make_shared<const std::string>(anchor_.source()), path_, line).fail(what, "none");
+  }
+
+  Node child(std::string_view key) const {
+    const std::string p = child_path(path_, key);
+    if (auto it = reg_->overrides.find(p); it != reg_->overrides.end()) {
+      it->second.used = true;
+      return Node(reg_, p, it->second.field, it->second.field);
+    }
+    if (present()) {
+      if (!field_->is_map()) field_->fail("a mapping");
+      if (std::optional<Field> c = field_->get(key)) return Node(reg_, p, *c, *c);
+      return Node(reg_, p, std::nullopt, *field_);
+    }
+    return Node(reg_, p, std::nullopt, field_ ? *field_ : anchor_);
+  }
+
+  /// Declares the keys this mapping admits; refuses a non-mapping, unknown and repeated keys.
+  void keys(const std::vector<std::string>& allowed, std::string_view what) const {
+    reg_->allowed[path_] = allowed;
+    if (!present()) return;
+    const Field& f = *field_;
+    if (!f.is_map()) f.fail(what);
+    std::map<std::string, int> seen;
+    for (const auto& kv : f.node()) {
+      if (!kv.first.IsScalar()) f.fail("keys that are names", "a key that is not a name");
+      const std::string& k = kv.first.Scalar();
+      const int line = kv.first.Mark().is_null() ? f.line() : kv.first.Mark().line + 1;
+      const Field at(kv.second, std::make_shared<const std::string>(f.source()), child_path(f.path(), k), line);
+      if (std::find(allowed.begin(), allowed.end(), k) == allowed.end())
+        at.fail("one of the keys " + join_keys(allowed), fmt::format("the unknown key '{}'", k));
+      if (const auto [pos, inserted] = seen.emplace(k, line); !inserted)
+        at.fail("each key once", fmt::format("'{}' again (first on line {})", k, pos->second));
+    }
+  }
+
+ private:
+  Registry* reg_;
+  std::string path_;
+  std::optional<Field> field_;
+  Field anchor_;
+};
+
+void parse_overrides(const std::vector<std::string>& texts, Registry& reg) {
+  for (const std::string& text : texts) {
+    const std::size_t eq = text.find('=');
+    const std::string key = eq == std::string::npos ? text : text.substr(0, eq);
+    bool good_key = eq != std::string::npos && !key.empty() && key.front() != '.' && key.back() != '.' &&
+                    key.find("..") == std::string::npos;
+    for (char c : key) good_key = good_key && (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.');
+    if (!good_key)
+      throw InputError(ErrorKind::usage, fmt::format("--set {}: expected key=value with a dotted key (for example "
+                                                     "plant.payload.mass=0.5), found '{}'",
+                                                     text, text));
+    const std::string source = "--set " + text;
+    const Field parsed = yaml::parse(text.substr(eq + 1), source);
+    reg.overrides.insert_or_assign(
+        key, Override{text, Field(parsed.node(), std::make_shared<const std::string>(source), key, 0), false});
+  }
+}
+
+void refuse_unused_overrides(const Registry& reg) {
+  for (const auto& [key, ov] : reg.overrides) {
+    if (ov.used) continue;
+    // The deepest mapping that was read on the way to this key.
+    std::string parent = key;
+    std::string leaf;
+    while (true) {
+      const std::size_t dot = parent.rfind('.');
+      leaf = dot == std::string::npos ? parent : parent.substr(dot + 1);
+      parent = dot == std::string::npos ? std::string() : parent.substr(0, dot);
+      if (reg.allowed.count(parent) != 0 || parent.empty()) break;
+    }
+    const Field at(ov.field.node(), std::make_shared<const std::string>("--set " + ov.text), key, 0);
+    const auto it = reg.allowed.find(parent);
+    const std::string where = parent.empty() ? std::string("the top level") : parent;
+    if (it == reg.allowed.end())
+      at.fail("a key of the scenario", fmt::format("the unknown key '{}'", key));
+    const std::vector<std::string>& keys = it->second;
+    if (std::find(keys.begin(), keys.end(), leaf) == keys.end())
+      at.fail(fmt::format("one of the keys {} (of {})", join_keys(keys), where),
+              fmt::format("the unknown key '{}'", leaf));
+    at.fail(fmt::format("a key of the scenario, but {} takes no keys below it", child_path(parent, leaf)),
+            fmt::format("the key '{}'", key));
+  }
+}
+
+// ---- values ------------------------------------------------------------------------------------------------
+
+std::string range_text(double lo, bool lo_open, double hi, std::string_view unit) {
+  std::string u = unit.empty() || unit == "1" ? std::string() : " " + std::string(unit);
+  return fmt::format("a number in {}{}, {}]{}", lo_open ? "(" : "[", yaml::format_number(lo), yaml::format_number(hi),
+                     u);
+}
+
+Eigen::VectorXd to_eigen(const std::vector<double>& v) {
+  Eigen::VectorXd out(static_cast<Eigen::Index>(v.size()));
+  for (std::size_t i = 0; i < v.size(); ++i) out(static_cast<Eigen::Index>(i)) = v[i];
+  return out;
+}
+
+/// Per-joint values: a list of n numbers, or one number for all joints.
+Eigen::VectorXd joints(const Field& f, int n) { return to_eigen(f.numbers_or_scalar(static_cast<std::size_t>(n))); }
+
+Eigen::VectorXd joints_or(const Node& node, int n, double fallback) {
+  return node.present() ? joints(node.field(), n) : Eigen::VectorXd::Constant(n, fallback);
+}
+
+Vec3<double> point(const Field& f) { return f.vec<3>(); }
+
+double number_or(const Node& node, double fallback) { return node.present() ? node.field().number() : fallback; }
+double positive_or(const Node& node, double fallback, std::string_view unit) {
+  return node.present() ? node.field().positive(unit) : fallback;
+}
+double nonnegative_or(const Node& node, double fallback, std::string_view unit) {
+  return node.present() ? node.field().nonnegative(unit) : fallback;
+}
+bool bool_or(const Node& node, bool fallback) { return node.present() ? node.field().boolean() : fallback; }
+
+std::string fmt_vec(const Eigen::VectorXd& v) {
+  std::string s = "(";
+  for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + fmt::format("{:.6g}", v(i));
+  return s + ")";
+}
+
+/// Per-joint angles that must lie inside the joint limits.
+Eigen::VectorXd joint_angles(const Field& f, const RobotDescription& robot) {
+  const int n = robot.dof();
+  const Eigen::VectorXd q = joints(f, n);
+  for (int i = 0; i < n; ++i) {
+    const LinkParams<double>& l = robot.links[static_cast<std::size_t>(i)];
+    if (q(i) < l.q_min || q(i) > l.q_max) {
+      const Field at = f.is_list() ? f.elements(static_cast<std::size_t>(n), "numbers")[static_cast<std::size_t>(i)] : f;
+      at.fail(fmt::format("an angle inside joint {}'s limits [{:.6g}, {:.6g}] rad", i + 1, l.q_min, l.q_max),
+              yaml::format_number(q(i)));
+    }
+  }
+  return q;
+}
+
+Payload<double> read_payload(const Node& node, const Payload<double>& fallback) {
+  node.keys({"mass", "com"}, "a mapping with mass (kg) and com ([x, y, z] m in the last link frame)");
+  Payload<double> p = fallback;
+  if (const Node m = node.child("mass"); m.present()) p.mass = m.field().nonnegative("kg");
+  if (const Node c = node.child("com"); c.present()) p.com = point(c.field());
+  return p;
+}
+
+// ---- controller -------------------------------------------------------------------------------------------
+
+template <typename P>
+void read_controller_params(const Node& ctl, int n, std::vector<ControllerSetting>& out) {
+  std::vector<std::string> keys = {"type", "nominal_payload"};
+  for (const auto& d : P::table()) keys.emplace_back(d.name);
+  ctl.keys(keys, "a mapping of controller settings");
+  for (const auto& d : P::table()) {
+    const Node c = ctl.child(d.name);
+    if (!c.present()) continue;
+    const Field& f = c.field();
+    const auto check = [&d](const Field& e) {
+      const double v = e.number();
+      if (!d.admits(v)) e.fail(range_text(d.min, d.min_open, d.max, d.unit), yaml::format_number(v));
+      return v;
+    };
+    std::vector<double> values;
+    if (f.is_scalar()) {
+      values.assign(static_cast<std::size_t>(n), check(f));
+    } else {
+      if (!f.is_list()) f.fail(fmt::format("a number or a list of {} numbers", n));
+      for (const Field& e : f.elements(static_cast<std::size_t>(n), "numbers")) values.push_back(check(e));
+    }
+    out.push_back(ControllerSetting{d.name, std::move(values)});
+  }
+}
+
+// ---- trajectory -------------------------------------------------------------------------------------------
+
+
+void read_diff_ik(const Node& node, double period, TrajSpec& t) {
+  node.keys({"clik_gain", "damping", "singular_threshold", "max_damping", "null_space", "null_space_gain",
+             "max_position_error", "start_tolerance", "enforce_joint_limits"},
+            "a mapping of differential-IK options");
+  DiffIkOptions<double>& o = t.dik;
+  const auto gain = [period](const Node& n, double fallback) {
+    if (!n.present()) return fallback;
+    const double k = n.field().nonnegative("1/s");
+    if (!(k * period < 2.0))
+      n.field().fail(fmt::format("a gain below 2 / sim.period = {:.6g} 1/s (stability of the integration)", 2.0 / period),
+                     yaml::format_number(k));
+    return k;
+  };
+  o.clik_gain = gain(node.child("clik_gain"), o.clik_gain);
+  o.damping = nonnegative_or(node.child("damping"), o.damping, "m");
+  o.singular_threshold = nonnegative_or(node.child("singular_threshold"), o.singular_threshold, "m");
+  o.max_damping = nonnegative_or(node.child("max_damping"), o.max_damping, "m");
+  if (const Node ns = node.child("null_space"); ns.present())
+    o.null_space = ns.field().choice({"none", "toward_start"}) == "none" ? NullSpaceMotion::none
+                                                                         : NullSpaceMotion::toward_start;
+  o.null_space_gain = gain(node.child("null_space_gain"), o.null_space_gain);
+  o.max_position_error = positive_or(node.child("max_position_error"), o.max_position_error, "m");
+  o.start_tolerance = nonnegative_or(node.child("start_tolerance"), o.start_tolerance, "m");
+  o.enforce_joint_limits = bool_or(node.child("enforce_joint_limits"), o.enforce_joint_limits);
+  if (node.present()) t.dik_field = node.field();
+}
+
+TrajSpec read_trajectory(const Node& node, const RobotDescription& robot, double period) {
+  const Field& section = node.require("a mapping with the trajectory's type and its settings");
+  const int n = robot.dof();
+  const Node type_node = node.child("type");
+  const std::string type = type_node.require("one of joint_quintic, ptp, cartesian_polynomial, line, circle")
+                               .choice({"joint_quintic", "ptp", "cartesian_polynomial", "line", "circle"});
+  TrajSpec t(section);
+  t.type = type;
+  const std::vector<std::string> common = {"type", "initial_q", "initial_qd"};
+  const std::vector<std::string> cart = {"start_q", "ik_seed", "ik_seed_azimuth", "diff_ik"};
+  const auto with = [&](std::vector<std::string> a, const std::vector<std::string>& b) {
+    a.insert(a.end(), b.begin(), b.end());
+    return a;
+  };
+  const std::string what = fmt::format("a mapping of {} settings", type);
+  const auto duration = [&](const Node& d, std::optional<double> fallback) {
+    if (!d.present() && fallback) return *fallback;
+    return d.require("the motion's duration (s)").positive("s");
+  };
+  const auto read_cartesian_start = [&]() {
+    if (const Node s = node.child("start_q"); s.present()) {
+      t.start_q = joint_angles(s.field(), robot);
+      t.start_q_field = s.field();
+    }
+    read_diff_ik(node.child("diff_ik"), period, t);
+  };
+  const auto read_seed = [&]() {
+    if (const Node s = node.child("ik_seed"); s.present()) {
+      t.ik_seed = joint_angles(s.field(), robot);
+      t.seed_given = true;
+    }
+    t.seed_azimuth = bool_or(node.child("ik_seed_azimuth"), false);
+  };
+
+  if (type == "joint_quintic") {
+    t.kind = TrajKind::joint_quintic;
+    node.keys(with(common, {"q_start", "q_end", "duration"}), what);
+    const Node qs = node.child("q_start");
+    const Node q0 = qs.present() ? qs : node.child("initial_q");
+    t.q_start = joint_angles(q0.present() ? q0.field() : qs.require(fmt::format("a list of {} angles (rad)", n)), robot);
+    t.q_end = joint_angles(node.child("q_end").require(fmt::format("a list of {} angles (rad)", n)), robot);
+    t.duration = duration(node.child("duration"), std::nullopt);
+  } else if (type == "ptp") {
+    t.kind = TrajKind::ptp;
+    node.keys(with(with(common, {"from", "to", "duration", "interpolation"}), cart), what);
+    t.from = paper::ptp_point_a<double>();
+    t.to = paper::ptp_point_b<double>();
+    if (const Node f = node.child("from"); f.present()) {
+      t.from = point(f.field());
+      t.from_field = f.field();
+    }
+    if (const Node f = node.child("to"); f.present()) {
+      t.to = point(f.field());
+      t.to_field = f.field();
+    }
+    t.duration = duration(node.child("duration"), paper::ptp_duration_s<double>);
+    if (const Node i = node.child("interpolation"); i.present()) t.ptp_line = i.field().choice({"joint", "line"}) == "line";
+    read_seed();
+    read_cartesian_start();
+    if (t.start_q && !t.ptp_line)
+      t.start_q_field->fail("no start_q with interpolation: joint (the start is IK of 'from')", "start_q");
+  } else if (type == "cartesian_polynomial") {
+    t.kind = TrajKind::polynomial;
+    node.keys(with(with(common, {"coefficients", "duration", "paper_6r_tracking"}), cart), what);
+    t.paper_tracking = bool_or(node.child("paper_6r_tracking"), false);
+    const Node c = node.child("coefficients");
+    const Node d = node.child("duration");
+    if (t.paper_tracking) {
+      if (c.present()) c.field().fail("no coefficients with paper_6r_tracking: true", "coefficients");
+      const PolynomialPath<double> p = paper::tracking_path<double>();
+      t.coefficients = p.coefficients();
+      t.duration = d.present() ? d.field().positive("s") : p.duration();
+    } else {
+      c.keys({"x", "y", "z"}, "a mapping of x, y, z coefficient lists (ascending powers of t, SI units)");
+      const char* axes[3] = {"x", "y", "z"};
+      for (std::size_t j = 0; j < 3; ++j) {
+        const Node a = c.child(axes[j]);
+        const Field& f = a.require(fmt::format("a list of 1 to {} coefficients", PolynomialPath<double>::kMaxDegree + 1));
+        const std::vector<Field> el =
+            f.elements(1, PolynomialPath<double>::kMaxDegree + 1, "coefficients (ascending powers of t)");
+        for (std::size_t k = 0; k < el.size(); ++k) t.coefficients[j][k] = el[k].number();
+      }
+      t.duration = duration(d, std::nullopt);
+    }
+    read_seed();
+    read_cartesian_start();
+  } else if (type == "line") {
+    t.kind = TrajKind::line;
+    node.keys(with(with(common, {"from", "to", "duration"}), cart), what);
+    const Node f = node.child("from"), g = node.child("to");
+    t.from = point(f.require("a point [x, y, z] (m)"));
+    t.to = point(g.require("a point [x, y, z] (m)"));
+    t.from_field = f.field();
+    t.to_field = g.field();
+    t.duration = duration(node.child("duration"), std::nullopt);
+    read_seed();
+    read_cartesian_start();
+  } else {
+    t.kind = TrajKind::circle;
+    node.keys(with(with(common, {"centre", "radius", "normal", "start_angle", "period", "ramp", "stop"}), cart), what);
+    CircleParams<double>& c = t.circle;
+    c.centre = point(node.child("centre").require("the centre [x, y, z] (m)"));
+    c.radius = node.child("radius").require("the radius (m)").positive("m");
+    if (const Node nn = node.child("normal"); nn.present()) {
+      c.normal = point(nn.field());
+      if (!(c.normal.norm() > 0.0)) nn.field().fail("a non-zero normal vector", "[0, 0, 0]");
+    }
+    c.start_angle = number_or(node.child("start_angle"), 0.0);
+    c.period_s = node.child("period").require("the period of one revolution (s)").positive("s");
+    c.ramp_s = nonnegative_or(node.child("ramp"), 0.0, "s");
+    if (const Node st = node.child("stop"); st.present()) {
+      c.stop_s = st.field().positive("s");
+      if (!(c.stop_s >= 2.0 * c.ramp_s))
+        st.field().fail(fmt::format("a stop time >= 2 ramp = {:.6g} s", 2.0 * c.ramp_s), yaml::format_number(c.stop_s));
+      t.duration = c.stop_s;
+    }
+    read_seed();
+    read_cartesian_start();
+  }
+  if (t.ik_seed.size() == 0) t.ik_seed = Eigen::VectorXd::Zero(n);
+  return t;
+}
+
+// ---- the document -----------------------------------------------------------------------------------------
+
+std::string stem_of(const std::string& source) {
+  const std::filesystem::path p(source);
+  std::string s = p.stem().string();
+  return s.empty() ? std::string("scenario") : s;
+}
+
+RobotDescription read_plant_model(const Node& node, const std::string& base_dir, std::string& model_name) {
+  const Field& f = node.require("a built-in model name, a model file or a model mapping");
+  if (f.is_map()) {
+    model_name = "<embedded>";
+    return read_model(f, "embedded");
+  }
+  const std::string s = f.string();
+  model_name = s;
+  if (std::optional<RobotDescription> m = builtin_model(s)) return *m;
+  std::filesystem::path p(s);
+  if (p.is_relative() && !base_dir.empty()) p = std::filesystem::path(base_dir) / p;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(p, ec)) {
+    std::string names;
+    for (const std::string& nm : builtin_model_names()) names += (names.empty() ? "" : ", ") + nm;
+    f.fail(fmt::format("a built-in model ({}) or a model file", names),
+           fmt::format("'{}', which is neither (no file {})", s, p.string()));
+  }
+  return load_model_file(p.string());
+}
+
+void read_sensors(const Node& node, int n, ScenarioSensors& s) {
+  node.keys({"quantize", "adc_bits", "range", "velocity", "lowpass_hz", "delay_samples"},
+            "a mapping of sensor settings");
+  s.quantize = bool_or(node.child("quantize"), false);
+  if (const Node b = node.child("adc_bits"); b.present()) {
+    const long long bits = b.field().integer();
+    if (bits < 1 || bits > 24) b.field().fail("an integer from 1 to 24", std::to_string(bits));
+    s.adc_bits = static_cast<int>(bits);
+  }
+  constexpr double pi = 3.14159265358979323846;
+  s.range_min = Eigen::VectorXd::Constant(n, -pi);
+  s.range_max = Eigen::VectorXd::Constant(n, pi);
+  if (const Node r = node.child("range"); r.present()) {
+    const Field& f = r.field();
+    const auto pair = [](const Field& e) {
+      const std::vector<double> v = e.numbers(2);
+      if (!(v[1] > v[0])) e.fail("[low, high] with high > low (rad)", fmt::format("[{}, {}]", v[0], v[1]));
+      return v;
+    };
+    if (f.is_list() && f.node().size() > 0 && f.node()[0].IsSequence()) {
+      const std::vector<Field> el = f.elements(static_cast<std::size_t>(n), "[low, high] pairs (rad)");
+      for (int i = 0; i < n; ++i) {
+        const std::vector<double> v = pair(el[static_cast<std::size_t>(i)]);
+        s.range_min(i) = v[0];
+        s.range_max(i) = v[1];
+      }
+    } else {
+      const std::vector<double> v = pair(f);
+      s.range_min.setConstant(v[0]);
+      s.range_max.setConstant(v[1]);
+    }
+  }
+  if (const Node v = node.child("velocity"); v.present()) {
+    const Field& f = v.field();
+    const std::string t = f.is_scalar() ? f.string() : std::string();
+    if (t == "difference") {
+      s.velocity_from_difference = true;
+    } else if (t == "true" || t == "True" || t == "TRUE") {
+      s.velocity_from_difference = false;
+    } else {
+      f.fail("true (the true joint speed) or difference (angle difference over the period)");
+    }
+  }
+  s.lowpass_hz = nonnegative_or(node.child("lowpass_hz"), 0.0, "Hz");
+  if (const Node d = node.child("delay_samples"); d.present()) {
+    const long long k = d.field().integer();
+    if (k != 0 && k != 1) d.field().fail("0 or 1", std::to_string(k));
+    s.delay_samples = static_cast<int>(k);
+  }
+}
+
+Scenario parse_root(const Field& root, const std::string& source, const std::string& base_dir,
+                    const std::vector<std::string>& overrides) {
+  Registry reg;
+  parse_overrides(overrides, reg);
+  const Node top(&reg, "", root, root);
+  top.keys({"name", "description", "plant", "controller", "trajectory", "sensors", "sim", "output"},
+           "a mapping of scenario sections (plant, controller, trajectory, sensors, sim, output)");
+  Scenario sc;
+  sc.source = source;
+  sc.name = stem_of(source);
+  if (const Node nm = top.child("name"); nm.present()) {
+    sc.name = nm.field().string();
+    bool ok = !sc.name.empty() && sc.name != "." && sc.name != "..";
+    for (char c : sc.name) ok = ok && c != '/' && c != '\\' && static_cast<unsigned char>(c) >= 0x20;
+    if (!ok) nm.field().fail("a name usable as a folder name (no '/')");
+  }
+  if (const Node d = top.child("description"); d.present()) sc.description = d.field().string();
+
+  // plant
+  const Node plant = top.child("plant");
+  plant.keys({"model", "payload", "friction", "actuator_limits"}, "a mapping of plant settings");
+  plant.require("a mapping with the plant's model");
+  sc.robot = read_plant_model(plant.child("model"), base_dir, sc.model);
+  const int n = sc.robot.dof();
+  if (n < kMinDof || n > kMaxDof)
+    plant.child("model").field().fail(fmt::format("a model of {} to {} joints", kMinDof, kMaxDof),
+                                      fmt::format("{} joints", n));
+  sc.robot.payload = read_payload(plant.child("payload"), sc.robot.payload);
+  sc.friction = bool_or(plant.child("friction"), true);
+  sc.actuator_limits = bool_or(plant.child("actuator_limits"), true);
+
+  // controller
+  const Node ctl = top.child("controller");
+  ctl.require("a mapping with the controller's type and parameters");
+  const std::string type = ctl.child("type").require("one of pd, ctc, smc, bl_smc, ismc").choice({"pd", "ctc", "smc", "bl_smc", "ismc"});
+  if (type == "pd") {
+    sc.controller = ControllerType::pd;
+    read_controller_params<PdGravityParams<double, 1>>(ctl, n, sc.controller_params);
+  } else if (type == "ctc") {
+    sc.controller = ControllerType::ctc;
+    read_controller_params<ComputedTorqueParams<double, 1>>(ctl, n, sc.controller_params);
+  } else if (type == "smc") {
+    sc.controller = ControllerType::smc;
+    read_controller_params<SmcParams<double, 1>>(ctl, n, sc.controller_params);
+  } else if (type == "bl_smc") {
+    sc.controller = ControllerType::bl_smc;
+    read_controller_params<BoundaryLayerSmcParams<double, 1>>(ctl, n, sc.controller_params);
+  } else {
+    sc.controller = ControllerType::ismc;
+    read_controller_params<IsmcParams<double, 1>>(ctl, n, sc.controller_params);
+  }
+  Payload<double> none;
+  none.com = sc.robot.payload.com;
+  sc.nominal_payload = read_payload(ctl.child("nominal_payload"), none);
+
+  // sim (before the trajectory: the reference is sampled at its period)
+  const Node sim = top.child("sim");
+  sim.keys({"period", "substep", "duration", "integrator", "rtol", "atol", "stiction_speed", "disturbance"},
+           "a mapping of simulation settings");
+  sc.period_s = positive_or(sim.child("period"), 1e-3, "s");
+  sc.substep_s = sc.period_s;
+  if (const Node s = sim.child("substep"); s.present()) {
+    sc.substep_s = s.field().positive("s");
+    if (sc.substep_s > sc.period_s * (1 + 1e-12))
+      s.field().fail(fmt::format("a step no longer than sim.period = {} s", yaml::format_number(sc.period_s)),
+                     yaml::format_number(sc.substep_s));
+  }
+  const Node dur = sim.child("duration");
+  std::optional<double> duration;
+  if (dur.present()) duration = dur.field().nonnegative("s");
+  if (const Node i = sim.child("integrator"); i.present())
+    sc.integrator = i.field().choice({"rk4", "dopri5"}) == "rk4" ? Integrator::rk4 : Integrator::dopri5;
+  sc.rtol = positive_or(sim.child("rtol"), sc.rtol, "");
+  sc.atol = positive_or(sim.child("atol"), sc.atol, "");
+  sc.stiction_speed = positive_or(sim.child("stiction_speed"), sc.stiction_speed, "rad/s");
+  {
+    const Node d = sim.child("disturbance");
+    d.keys({"constant", "amplitude", "frequency"}, "a mapping of disturbance torques (constant + amplitude sin(2 pi f t))");
+    sc.disturbance.constant = joints_or(d.child("constant"), n, 0.0);
+    sc.disturbance.amplitude = joints_or(d.child("amplitude"), n, 0.0);
+    sc.disturbance.frequency_hz = joints_or(d.child("frequency"), n, 0.0);
+    if (const Node f = d.child("frequency"); f.present() && (sc.disturbance.frequency_hz.array() < 0.0).any())
+      f.field().fail("frequencies >= 0 Hz", fmt_vec(sc.disturbance.frequency_hz));
+  }
+
+  // trajectory
+  const Node traj = top.child("trajectory");
+  const TrajSpec spec = read_trajectory(traj, sc.robot, sc.period_s);
+  std::optional<Eigen::VectorXd> initial_q;
+  const Node iq = traj.child("initial_q");
+  if (iq.present()) initial_q = joint_angles(iq.field(), sc.robot);
+  const Node iqd = traj.child("initial_qd");
+  if (iqd.present()) sc.initial_qd = joints(iqd.field(), n);
+
+  if (duration) {
+    sc.duration_s = *duration;
+  } else if (spec.duration > 0.0) {
+    sc.duration_s = spec.duration;
+  } else {
+    dur.missing("the simulated time (s); the trajectory has no end of its own");
+  }
+  if (sc.duration_s / sc.period_s > 5e7)
+    (dur.present() ? dur.field() : spec.section).fail(fmt::format("at most 5e7 periods ({} s)", yaml::format_number(5e7 * sc.period_s)),
+                         yaml::format_number(sc.duration_s));
+
+  // sensors
+  read_sensors(top.child("sensors"), n, sc.sensors);
+
+  // output
+  const Node out = top.child("output");
+  out.keys({"dir", "trajectory_csv"}, "a mapping of output settings");
+  if (const Node d = out.child("dir"); d.present()) {
+    sc.output_dir = d.field().string();
+    if (sc.output_dir.empty()) d.field().fail("a folder name");
+  }
+  sc.trajectory_csv = bool_or(out.child("trajectory_csv"), true);
+
+  refuse_unused_overrides(reg);
+
+  // The reference last: everything it depends on is valid by now.
+  build_reference(spec, sc.robot, initial_q, sc.period_s, sc.duration_s, sc.reference);
+  if (initial_q) {
+    sc.initial_q = *initial_q;
+    if (!iqd.present()) sc.initial_qd = Eigen::VectorXd::Zero(n);
+  } else {
+    sc.initial_q = sc.reference.q_start;
+    if (!iqd.present()) {
+      std::visit(
+          [&](const auto& table) {
+            if constexpr (!std::is_same_v<std::decay_t<decltype(table)>, std::monostate>)
+              sc.initial_qd = Eigen::VectorXd(table.sample(0).qd);
+          },
+          sc.reference.table);
+    }
+  }
+  return sc;
+}
+
+}  // namespace
+
+Scenario parse_scenario(const std::string& text, const std::string& source, const std::string& base_dir,
+                        const std::vector<std::string>& overrides) {
+  return parse_root(yaml::parse(text, source), source, base_dir, overrides);
+}
+
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+  const std::string text = yaml::read_text_file(path, "the scenario");
+  std::string base = std::filesystem::path(path).parent_path().string();
+  if (base.empty()) base = ".";
+  return parse_scenario(text, path, base, overrides);
+}
+
+}  // namespace ismc

@@ -1,0 +1,322 @@
+// Scenario files (docs/scenario-format.md): each validation rule refuses before anything runs, naming the
+// file, line and field (or the --set option); overrides replace values; the shipped examples hold the
+// paper's numbers and their references start where the paper says.
+#include "ismc/io/scenario.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include "ismc/io/errors.hpp"
+#include "ismc/kinematics/forward_kinematics.hpp"
+#include "ismc/model/builtin.hpp"
+#include "ismc/model/data.hpp"
+#include "ismc/trajectory/paper_6r.hpp"
+
+namespace ismc {
+namespace {
+
+// A valid two-link scenario; the line numbers in the tests below refer to this layout.
+const std::string kValid =
+    "name: t\n"                       // 1
+    "plant:\n"                        // 2
+    "  model: two_link\n"             // 3
+    "  payload: {mass: 0.6}\n"        // 4
+    "controller:\n"                   // 5
+    "  type: smc\n"                   // 6
+    "  k: 10\n"                       // 7
+    "  lambda: [2, 2]\n"              // 8
+    "  nominal_payload: {mass: 0.5}\n"  // 9
+    "trajectory:\n"                   // 10
+    "  type: line\n"                  // 11
+    "  from: [1.5, 0, 0]\n"           // 12
+    "  to: [1.0, 0.5, 0]\n"           // 13
+    "  duration: 1\n"                 // 14
+    "sim:\n"                          // 15
+    "  period: 0.001\n"               // 16
+    "  substep: 0.0005\n"             // 17
+    "  duration: 1.2\n";              // 18
+
+/// kValid with `from` (which must occur exactly once) replaced by `to`.
+std::string with(const std::string& from, const std::string& to, const std::string& text = kValid) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  EXPECT_EQ(text.find(from, at + 1), std::string::npos) << from;
+  std::string out = text;
+  out.replace(at, from.size(), to);
+  return out;
+}
+
+Scenario parse(const std::string& text, const std::vector<std::string>& sets = {}) {
+  return parse_scenario(text, "s.yaml", ".", sets);
+}
+
+/// The message of the InputError that parsing raises (empty, and a test failure, if none).
+std::string refusal(const std::string& text, const std::vector<std::string>& sets = {},
+                    ErrorKind kind = ErrorKind::bad_file) {
+  try {
+    parse(text, sets);
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.kind(), kind) << e.what();
+    return e.what();
+  }
+  ADD_FAILURE() << "not refused";
+  return {};
+}
+
+#define EXPECT_HAS(msg, part) EXPECT_NE((msg).find(part), std::string::npos) << (msg)
+
+TEST(Scenario, ValidFileReadsEveryValue) {
+  const Scenario s = parse(kValid);
+  EXPECT_EQ(s.name, "t");
+  EXPECT_EQ(s.dof(), 2);
+  EXPECT_DOUBLE_EQ(s.robot.payload.mass, 0.6);
+  EXPECT_DOUBLE_EQ(s.nominal_payload.mass, 0.5);
+  EXPECT_EQ(s.controller, ControllerType::smc);
+  ASSERT_EQ(s.controller_params.size(), 2u);
+  EXPECT_EQ(s.controller_params[0].name, "lambda");  // descriptor-table order
+  EXPECT_EQ(s.controller_params[0].values, (std::vector<double>{2, 2}));
+  EXPECT_EQ(s.controller_params[1].name, "k");
+  EXPECT_EQ(s.controller_params[1].values, (std::vector<double>{10, 10}));  // a scalar is every joint's
+  EXPECT_DOUBLE_EQ(s.period_s, 0.001);
+  EXPECT_DOUBLE_EQ(s.substep_s, 0.0005);
+  EXPECT_DOUBLE_EQ(s.duration_s, 1.2);
+  EXPECT_EQ(s.expected_samples(), 1201);
+  // The reference covers the run and starts on the line's first point; the plant starts on the reference.
+  const auto& table = std::get<JointTable<double, 2>>(s.reference.table);
+  EXPECT_EQ(table.size(), 1201u);
+  EXPECT_NEAR((table.row(0).p_reference - Vec3<double>(1.5, 0, 0)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((table.row(1200).p_reference - Vec3<double>(1.0, 0.5, 0)).norm(), 0.0, 1e-6);
+  EXPECT_TRUE(s.initial_q.isApprox(s.reference.q_start));
+  EXPECT_TRUE(s.initial_qd.isZero());  // the line starts at rest
+}
+
+TEST(Scenario, RefusesAnUnknownKey) {
+  const std::string m = refusal(with("  payload: {mass: 0.6}\n", "  payload: {mass: 0.6}\n  mass: 3\n"));
+  EXPECT_HAS(m, "s.yaml:5: plant.mass: expected one of the keys model, payload, friction, actuator_limits, found "
+                "the unknown key 'mass'");
+  const std::string top = refusal(kValid + "extra: 1\n");
+  EXPECT_HAS(top, "s.yaml:19: extra: expected one of the keys name, description, plant, controller");
+  // A key of another controller's table is unknown to this one.
+  EXPECT_HAS(refusal(with("  k: 10\n", "  eps: 0.5\n")), "s.yaml:7: controller.eps: expected one of the keys type, "
+                                                           "nominal_payload, lambda, k, f_b, eta, beta, found the "
+                                                           "unknown key 'eps'");
+}
+
+TEST(Scenario, RefusesAPerJointVectorOfTheWrongLength) {
+  EXPECT_HAS(refusal(with("lambda: [2, 2]", "lambda: [2, 2, 2]")),
+             "s.yaml:8: controller.lambda: expected a list of 2 numbers, found a list of 3 elements");
+  EXPECT_HAS(refusal(with("  duration: 1.2\n", "  duration: 1.2\n  disturbance: {constant: [1]}\n")),
+             "s.yaml:19: sim.disturbance.constant: expected a list of 2 numbers, found a list of 1 element");
+}
+
+TEST(Scenario, RefusesAParameterOutsideItsRange) {
+  EXPECT_HAS(refusal(with("lambda: [2, 2]", "lambda: [2, 0]")),
+             "s.yaml:8: controller.lambda[1]: expected a number in (0, 10000] 1/s, found 0");
+  EXPECT_HAS(refusal(with("  k: 10\n", "  k: -1\n")), "s.yaml:7: controller.k: expected a number in [0, 1000000] "
+                                                      "rad/s^2, found -1");
+}
+
+TEST(Scenario, RefusesANegativePeriod) {
+  EXPECT_HAS(refusal(with("period: 0.001", "period: -0.001")), "s.yaml:16: sim.period: expected a number > 0 s, "
+                                                                "found -0.001");
+}
+
+TEST(Scenario, RefusesASubstepLongerThanThePeriod) {
+  EXPECT_HAS(refusal(with("substep: 0.0005", "substep: 0.002")),
+             "s.yaml:17: sim.substep: expected a step no longer than sim.period = 0.001 s, found 0.002");
+}
+
+TEST(Scenario, RefusesAnUnreachablePath) {
+  // The two-link arm reaches 2 m: a line out to 2.5 m leaves the workspace on the way.
+  const std::string out = refusal(with("to: [1.0, 0.5, 0]", "to: [2.5, 0, 0]"));
+  EXPECT_HAS(out, "s.yaml:10: trajectory: expected a path the arm can follow inside its workspace, found the "
+                  "differential-IK reference");
+  // A first point out of reach.
+  EXPECT_HAS(refusal(with("from: [1.5, 0, 0]", "from: [2.5, 0, 0]")), "s.yaml:10: trajectory: expected a path the "
+                                                                      "arm can follow inside its workspace, found its "
+                                                                      "first point (2.5, 0, 0) m out of reach");
+  // A point-to-point target out of reach of the 6R arm, and a joint target beyond a joint limit (q2 <= 45 deg).
+  const std::string six = "plant: {model: iust6r}\ncontroller: {type: ismc}\ntrajectory:\n";
+  EXPECT_HAS(refusal(six + "  type: ptp\n  to: [2, 0, 0.5]\n"),
+             "s.yaml:5: trajectory.to: expected a point the arm can reach (the end of the motion), found (2, 0, 0.5) "
+             "m out of reach");
+  EXPECT_HAS(refusal(six + "  type: joint_quintic\n  q_start: 0\n  q_end: [0, 1.0, 0, 0, 0, 0]\n  duration: 1\n"),
+             "s.yaml:6: trajectory.q_end[1]: expected an angle inside joint 2's limits [-2.61799, 0.785398] rad, found 1");
+  // A plant start outside the joint limits.
+  EXPECT_HAS(refusal(six + "  type: ptp\n  initial_q: [0, 0, 3, 0, 0, 0]\n"),
+             "s.yaml:5: trajectory.initial_q[2]: expected an angle inside joint 3's limits");
+}
+
+TEST(Scenario, RefusesABadControllerType) {
+  EXPECT_HAS(refusal(with("type: smc", "type: lqr")),
+             "s.yaml:6: controller.type: expected one of pd, ctc, smc, bl_smc, ismc, found 'lqr'");
+  EXPECT_HAS(refusal(with("type: line", "type: spline")), "s.yaml:11: trajectory.type: expected one of joint_quintic, "
+                                                          "ptp, cartesian_polynomial, line, circle, found 'spline'");
+}
+
+TEST(Scenario, RefusesAnUnknownSetKey) {
+  EXPECT_HAS(refusal(kValid, {"plant.mas=1"}), "--set plant.mas=1: plant.mas: expected one of the keys model, payload, "
+                                               "friction, actuator_limits (of plant), found the unknown key 'mas'");
+  EXPECT_HAS(refusal(kValid, {"simm.period=1"}), "--set simm.period=1: simm.period: expected one of the keys name, "
+                                                 "description, plant, controller, trajectory, sensors, sim, output (of "
+                                                 "the top level), found the unknown key 'simm'");
+  // A key below a value that takes none.
+  EXPECT_HAS(refusal(kValid, {"controller.k.x=1"}), "--set controller.k.x=1: controller.k.x: expected a key of the "
+                                                    "scenario, but controller.k takes no keys below it");
+  // A bad value names the option instead of the file.
+  EXPECT_HAS(refusal(kValid, {"sim.period=-1"}), "--set sim.period=-1: sim.period: expected a number > 0 s, found -1");
+  EXPECT_HAS(refusal(kValid, {"controller.lambda=[2,2,2]"}),
+             "--set controller.lambda=[2,2,2]: controller.lambda: expected a list of 2 numbers, found a list of 3");
+  // No '=' at all is a usage error.
+  EXPECT_HAS(refusal(kValid, {"plant.payload.mass"}, ErrorKind::usage), "--set plant.payload.mass: expected key=value");
+}
+
+TEST(Scenario, SetOverridesReplaceValuesBeforeValidation) {
+  const Scenario s = parse(kValid, {"plant.payload.mass=0.5", "controller.lambda=[3,4]", "sensors.quantize=true",
+                                    "sim.integrator=dopri5", "output.dir=/tmp/x"});
+  EXPECT_DOUBLE_EQ(s.robot.payload.mass, 0.5);
+  EXPECT_EQ(s.controller_params[0].values, (std::vector<double>{3, 4}));
+  EXPECT_TRUE(s.sensors.quantize);  // a section absent from the file
+  EXPECT_EQ(s.integrator, Integrator::dopri5);
+  EXPECT_EQ(s.output_dir, "/tmp/x");
+  // The last of two overrides of one key wins; a mapping replaces the whole mapping.
+  EXPECT_DOUBLE_EQ(parse(kValid, {"sim.period=0.002", "sim.period=0.0005"}).period_s, 0.0005);
+  const Scenario t = parse(kValid, {"sim={period: 0.002, duration: 0.5}"});
+  EXPECT_DOUBLE_EQ(t.period_s, 0.002);
+  EXPECT_DOUBLE_EQ(t.substep_s, 0.002);  // the file's substep went with the file's sim mapping
+  EXPECT_EQ(t.expected_samples(), 251);
+}
+
+TEST(Scenario, ModelFilesAreFoundBesideTheScenario) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("ismc_scenario_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir / "models");
+  {
+    std::ofstream m(dir / "models" / "arm.yaml");
+    m << "links:\n"
+         "  - {a: 1, d: 0, alpha: 0, mass: 2, com: [-0.5, 0, 0], inertia: [[0, 0, 0], [0, 0.166, 0], [0, 0, 0.166]],\n"
+         "     motor: {stall_torque: 20, no_load_speed: 2}}\n"
+         "  - {a: 1, d: 0, alpha: 0, mass: 2, com: [-0.5, 0, 0], inertia: [[0, 0, 0], [0, 0.166, 0], [0, 0, 0.166]]}\n";
+    std::ofstream s(dir / "s.yaml");
+    s << with("model: two_link", "model: models/arm.yaml");
+  }
+  const Scenario s = load_scenario((dir / "s.yaml").string());
+  EXPECT_DOUBLE_EQ(s.robot.links[0].stall_torque, 20.0);
+  EXPECT_EQ(s.model, "models/arm.yaml");
+  try {
+    load_scenario((dir / "s.yaml").string(), {"plant.model=nothing.yaml"});
+    ADD_FAILURE() << "not refused";
+  } catch (const InputError& e) {
+    EXPECT_HAS(std::string(e.what()), "plant.model: expected a built-in model (two_link, iust6r, puma560) or a model file");
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Scenario, EveryControllerTypeRuns) {
+  // A short run of each law on the same scenario: complete (every sample) and finite.
+  for (const char* type : {"pd", "ctc", "smc", "bl_smc", "ismc"}) {
+    const std::string text = with("  k: 10\n  lambda: [2, 2]\n", "");
+    const Scenario s = parse(text, {std::string("controller.type=") + type, "sim.duration=0.2"});
+    const ScenarioResult r = run_scenario(s);
+    EXPECT_TRUE(r.ok) << type << ": " << r.status;
+    EXPECT_EQ(r.samples, s.expected_samples()) << type;
+    EXPECT_TRUE(std::isfinite(r.max_ee_error)) << type;
+  }
+}
+
+// ---- the shipped examples -----------------------------------------------------------------------------------
+
+std::string example(const char* name) { return std::string(ISMC_SOURCE_DIR) + "/examples/" + name + ".yaml"; }
+
+double param(const Scenario& s, const char* name, int joint) {
+  for (const ControllerSetting& c : s.controller_params)
+    if (c.name == name) return c.values[static_cast<std::size_t>(joint)];
+  ADD_FAILURE() << name;
+  return 0.0;
+}
+
+TEST(ScenarioExamples, TwoLinkExamplesHoldTheGainsOfSection61) {
+  const Scenario smc = load_scenario(example("two_link_table3_smc"));
+  const Scenario ismc = load_scenario(example("two_link_table3_ismc"));
+  for (int j = 0; j < 2; ++j) {
+    EXPECT_EQ(param(smc, "k", j), 10.0);
+    EXPECT_EQ(param(smc, "lambda", j), 2.0);
+    EXPECT_EQ(param(ismc, "f_b", j), 250.0);
+    EXPECT_EQ(param(ismc, "alpha", j), 50.0);
+    EXPECT_EQ(param(ismc, "beta", j), 500.0);
+    EXPECT_EQ(param(ismc, "gamma", j), 10.0);
+    EXPECT_EQ(param(ismc, "eps", j), 0.5);
+    EXPECT_EQ(param(ismc, "lambda", j), 2.0);
+  }
+  // Table 2's m_p = 0.5 kg known to the controller, 0.1 kg more in the plant (Section 6.1's disturbance).
+  for (const Scenario* s : {&smc, &ismc}) {
+    EXPECT_DOUBLE_EQ(s->nominal_payload.mass, 0.5);
+    EXPECT_DOUBLE_EQ(s->robot.payload.mass, 0.6);
+  }
+  // Same plant, path and run for both: only the controller differs.
+  const auto& a = std::get<JointTable<double, 2>>(smc.reference.table);
+  const auto& b = std::get<JointTable<double, 2>>(ismc.reference.table);
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(a.row(a.size() / 2).ref.q, b.row(b.size() / 2).ref.q);
+  EXPECT_EQ(smc.duration_s, ismc.duration_s);
+}
+
+TEST(ScenarioExamples, PtpExampleRunsFromAToBWithTheGainsOfTable5) {
+  const Scenario s = load_scenario(example("iust6r_ptp"));
+  const double fb[6] = {10, 10, 10, 10, 50, 50};
+  for (int j = 0; j < 6; ++j) {
+    EXPECT_EQ(param(s, "lambda", j), 10.0);
+    EXPECT_EQ(param(s, "f_b", j), fb[j]);
+    EXPECT_EQ(param(s, "alpha", j), 2.0);
+    EXPECT_EQ(param(s, "beta", j), 10.0);
+    EXPECT_EQ(param(s, "gamma", j), 0.01);
+    EXPECT_EQ(param(s, "eps", j), 0.5);
+  }
+  // The tool goes from A to B of Section 6.2.1 (published points) in 6 s.
+  const auto& table = std::get<JointTable<double, 6>>(s.reference.table);
+  const Vec3<double> A(0.0533, 0.4585, 0.4033), B(0.5264, 0.07115, 0.5885);
+  EXPECT_LT((table.row(0).p_reference - A).norm(), 1e-9);
+  EXPECT_LT((table.sample_at(6.0).q - table.row(table.size() - 1).ref.q).norm(), 1e-12);  // at rest after 6 s
+  const Model6d model(builtin_model("iust6r")->params<6>());
+  Data<double, 6> data(model);
+  EXPECT_LT((forward_kinematics(model, data, table.sample_at(6.0).q).p - B).norm(), 1e-9);
+  // The same IK solutions as the paper helper's elbow-up plan.
+  const paper::PtpPlan<double> plan = paper::ptp_joint_plan(model);
+  ASSERT_EQ(plan.status, Status::ok);
+  EXPECT_LT((table.row(0).ref.q - plan.ik_a.q).norm(), 1e-9);
+  EXPECT_LT((table.sample_at(6.0).q - plan.ik_b.q).norm(), 1e-9);
+}
+
+TEST(ScenarioExamples, TrackExampleStartsAtThePrintedInitialState) {
+  const Scenario s = load_scenario(example("iust6r_track"));
+  const double fb[6] = {100, 100, 100, 100, 150, 150};
+  for (int j = 0; j < 6; ++j) {
+    EXPECT_EQ(param(s, "lambda", j), 10.0);
+    EXPECT_EQ(param(s, "f_b", j), fb[j]);
+  }
+  Eigen::VectorXd x0(6);
+  x0 << -0.1, -0.44, 0.2, 0.65, -1.1, 0;  // x(0) of Section 6.2.2
+  EXPECT_EQ(s.initial_q, x0);
+  EXPECT_TRUE(s.initial_qd.isZero());
+  // The reference starts on the printed path's first point, x_e(0) = (0.5, 0.1, 0.6) m, and follows it.
+  const auto& table = std::get<JointTable<double, 6>>(s.reference.table);
+  EXPECT_LT((table.row(0).p_reference - Vec3<double>(0.5, 0.1, 0.6)).norm(), 1e-9);
+  EXPECT_LT((table.sample_at(3.0).q - table.row(3000).ref.q).norm(), 1e-12);
+  EXPECT_LT(s.reference.max_position_error, 1e-3);
+  const double t = 1.5;  // x_e, y_e, z_e of Section 6.2.2 at t = 1.5 s
+  const Vec3<double> p(7.0 / 9315 * std::pow(t, 5) - 1.0 / 1242 * std::pow(t, 4) - 5.0 / 621 * std::pow(t, 3) + 0.5,
+                       -14.0 / 9315 * std::pow(t, 5) + 1.0 / 621 * std::pow(t, 4) + 10.0 / 621 * std::pow(t, 3) + 0.1,
+                       -7.0 / 9315 * std::pow(t, 5) + 1.0 / 1242 * std::pow(t, 4) + 5.0 / 621 * std::pow(t, 3) + 0.6);
+  EXPECT_LT((table.row(1500).p_desired - p).norm(), 1e-12);
+  EXPECT_LT((table.row(1500).p_reference - p).norm(), 1e-4);
+}
+
+}  // namespace
+}  // namespace ismc
