@@ -9,5 +9,7 @@ void register_dynamics(CLI::App& app);
 void register_ik(CLI::App& app);
 void register_simulate(CLI::App& app);
 void register_compare(CLI::App& app);
+void register_dlcc(CLI::App& app);
+void register_reproduce(CLI::App& app);
 
 }  // namespace ismc::app

@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
   ismc::app::register_ik(app);
   ismc::app::register_simulate(app);
   ismc::app::register_compare(app);
+  ismc::app::register_dlcc(app);
+  ismc::app::register_reproduce(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,388 @@
+// ismc dlcc: the dynamic load carrying capacity of Section 4 / Fig. 4 for a scenario (analysis/dlcc.hpp,
+// docs/dlcc.md): JSON on stdout, optionally DIR/dlcc.json and DIR/tried.csv; --compare for several laws.
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "cli_util.hpp"
+#include "commands.hpp"
+#include "ismc/analysis/dlcc.hpp"
+#include "ismc/io/errors.hpp"
+#include "ismc/io/scenario.hpp"
+#include "ismc/io/trajectory_csv.hpp"
+
+namespace ismc::app {
+
+namespace {
+
+struct DlccArgs {
+  std::string scenario;
+  std::string criterion;
+  std::string controller;
+  std::optional<double> bound;
+  double step = 0.1;
+  double tolerance = 0.001;
+  double max = 20.0;
+  int extra_steps = 3;
+  int threads = 0;
+  std::string window;
+  bool from_path_start = false;
+  std::string out;
+  std::vector<std::string> sets;
+  std::string compare;
+  bool table = false;
+};
+
+constexpr ControllerType kLaws[] = {ControllerType::smc, ControllerType::bl_smc, ControllerType::ismc,
+                                    ControllerType::ctc, ControllerType::pd};
+
+ControllerType parse_law(const std::string& option, const std::string& text) {
+  for (ControllerType t : kLaws)
+    if (text == to_string(t)) return t;
+  throw InputError(ErrorKind::usage,
+                   fmt::format("{}: expected one of smc, bl_smc, ismc, ctc, pd, found '{}'", option, text));
+}
+
+std::vector<ControllerType> parse_laws(const std::string& text) {
+  std::vector<ControllerType> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    out.push_back(parse_law("--compare", text.substr(start, comma == std::string::npos ? comma : comma - start)));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json joint_json(int j) { return j > 0 ? nlohmann::json(j) : nlohmann::json(nullptr); }
+nlohmann::json text_or_null(const std::string& s) { return s.empty() ? nlohmann::json(nullptr) : nlohmann::json(s); }
+
+nlohmann::json trial_json(const DlccTrial& t) {
+  nlohmann::json j;
+  j["mass_kg"] = t.mass_kg;
+  j["pass"] = t.pass;
+  j["phase"] = t.phase;
+  j["status"] = t.status;
+  j["window"] = {num(t.window_start_s), t.window_end_s};
+  j["final_ee_error"] = num(t.final_ee_error_m);
+  j["max_path_error"] = num(t.max_path_error_m);
+  j["max_path_error_time"] = t.max_path_error_time_s;
+  j["first_bound"] = t.first_bound_joint > 0
+                         ? nlohmann::json{{"joint", t.first_bound_joint},
+                                          {"time", t.first_bound_time_s},
+                                          {"bound", t.first_bound_upper ? "upper" : "lower"}}
+                         : nlohmann::json(nullptr);
+  j["most_saturated"] = t.most_saturated_joint > 0
+                            ? nlohmann::json{{"joint", t.most_saturated_joint},
+                                             {"fraction", t.most_saturated_fraction},
+                                             {"bound", t.most_saturated_upper ? "upper" : "lower"}}
+                            : nlohmann::json(nullptr);
+  j["max_abs_torque"] = to_json_vector(t.max_abs_torque);
+  j["failed"] = t.pass ? nlohmann::json(nullptr)
+                       : nlohmann::json{{"constraint", to_string(t.constraint)},
+                                        {"joint", joint_json(t.joint)},
+                                        {"time", t.time_s},
+                                        {"bound", text_or_null(t.bound)},
+                                        {"value", num(t.value)},
+                                        {"limit", num(t.limit)}};
+  return j;
+}
+
+nlohmann::json result_json(const DlccResult& r, const DlccOptions& o) {
+  nlohmann::json j;
+  j["dlcc_kg"] = r.dlcc_kg;
+  j["criterion"] = to_string(r.criterion);
+  j["bound"] = r.bound_m;
+  j["window"] = {r.window_start_s, r.window_end_s};
+  j["from_path_start"] = r.from_path_start;
+  j["first_fail_kg"] = num(r.first_fail_kg);
+  j["bracketed"] = r.bracketed;
+  j["zero_payload_fails"] = r.zero_payload_fails;
+  j["non_monotonic"] = r.non_monotonic;
+  j["passes_above_failure_kg"] = r.passes_above_failure_kg;
+  const DlccTrial& b = r.binding;
+  j["binding"] = {{"constraint", to_string(b.constraint)},
+                  {"joint", joint_json(b.joint)},
+                  {"time", r.bracketed ? nlohmann::json(b.time_s) : nlohmann::json(nullptr)},
+                  {"bound", text_or_null(b.bound)},
+                  {"mass_kg", r.bracketed ? nlohmann::json(b.mass_kg) : nlohmann::json(nullptr)},
+                  {"value", num(b.value)},
+                  {"limit", num(b.limit)},
+                  {"window_start", r.bracketed ? num(b.window_start_s) : nlohmann::json(nullptr)},
+                  {"status", r.bracketed ? nlohmann::json(b.status) : nlohmann::json(nullptr)}};
+  j["iterations"] = r.iterations;
+  j["refine_rounds"] = r.refine_rounds;
+  j["step"] = o.step_kg;
+  j["tolerance"] = o.tolerance_kg;
+  j["max"] = o.max_kg;
+  j["threads"] = r.threads;
+  j["wall_time"] = r.wall_time_s;
+  j["units"] = {{"dlcc_kg", "kg"}, {"bound", "m"}, {"window", "s"}, {"time", "s"}, {"final_ee_error", "m"},
+                {"max_path_error", "m"}, {"max_abs_torque", "N m"}};
+  nlohmann::json tried = nlohmann::json::array();
+  for (const DlccTrial& t : r.tried) tried.push_back(trial_json(t));
+  j["tried"] = std::move(tried);
+  return j;
+}
+
+std::string csv_header(int n) {
+  std::string h =
+      "controller,search,mass_kg,pass,phase,status,window_start_s,window_end_s,final_ee_error_m,max_path_error_m,"
+      "max_path_error_time_s,first_bound_joint,first_bound_time_s,first_bound,most_saturated_joint,"
+      "most_saturated_fraction,constraint,joint,time_s";
+  for (int i = 1; i <= n; ++i) h += fmt::format(",max_abs_torque{}", i);
+  return h + "\n";
+}
+
+void csv_rows(std::string& out, const std::string& law, const char* search, const DlccResult& r) {
+  for (const DlccTrial& t : r.tried) {
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", law, search, t.mass_kg,
+                       t.pass ? 1 : 0, t.phase, t.status, t.window_start_s, t.window_end_s, t.final_ee_error_m,
+                       t.max_path_error_m, t.max_path_error_time_s, t.first_bound_joint, t.first_bound_time_s,
+                       t.first_bound_joint > 0 ? (t.first_bound_upper ? "upper" : "lower") : "",
+                       t.most_saturated_joint, t.most_saturated_fraction, to_string(t.constraint), t.joint, t.time_s);
+    for (Eigen::Index i = 0; i < t.max_abs_torque.size(); ++i) out += fmt::format(",{}", t.max_abs_torque(i));
+    out += '\n';
+  }
+}
+
+/// A progress line on stderr, only when it is a terminal.
+class Progress {
+ public:
+  explicit Progress(std::string label) : label_(std::move(label)), tty_(::isatty(STDERR_FILENO) == 1) {}
+  DlccProgressFn fn() {
+    if (!tty_) return {};
+    return [this](const DlccProgress& p) {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      const std::string hi = std::isfinite(p.hi_kg) ? fmt::format("{:.4f}", p.hi_kg) : std::string("?");
+      std::fprintf(stderr, "\r\033[Kdlcc %s: %s, %d runs, m = %.4f kg %s, bracket [%.4f, %s] kg", label_.c_str(),
+                   p.phase, p.runs_done, p.mass_kg, p.pass ? "passes" : "fails", p.lo_kg, hi.c_str());
+      std::fflush(stderr);
+      dirty_ = true;
+    };
+  }
+  ~Progress() {
+    if (dirty_) {
+      std::fputs("\r\033[K", stderr);
+      std::fflush(stderr);
+    }
+  }
+
+ private:
+  std::string label_;
+  bool tty_;
+  bool dirty_ = false;
+  std::mutex mutex_;
+};
+
+/// One search and, when the tracking criterion over the whole window already fails without payload (the
+/// start-up transient off the path), the search again from the path start, reported beside it.
+struct Search {
+  DlccResult main;
+  std::optional<DlccResult> on_path;
+  DlccOptions on_path_options;
+};
+
+Search search(const Scenario& sc, const DlccOptions& o, const std::string& label) {
+  Search s;
+  {
+    Progress p(label);
+    s.main = find_dlcc(sc, o, p.fn());
+  }
+  if (o.criterion == DlccCriterion::tracking && !o.from_path_start && s.main.zero_payload_fails) {
+    s.on_path_options = o;
+    s.on_path_options.from_path_start = true;
+    Progress p(label + ", from the path start");
+    s.on_path = find_dlcc(sc, s.on_path_options, p.fn());
+  }
+  return s;
+}
+
+nlohmann::json search_json(const Search& s, const DlccOptions& o) {
+  nlohmann::json j = result_json(s.main, o);
+  if (s.on_path) {
+    j["note"] = "without payload the tracking criterion already fails over the whole window; from_path_start_result "
+                "evaluates each run from the first sample at which its tool is within the bound of the path";
+    j["from_path_start_result"] = result_json(*s.on_path, s.on_path_options);
+  } else {
+    j["from_path_start_result"] = nullptr;
+  }
+  return j;
+}
+
+void warn(const std::string& law, const DlccResult& r) {
+  if (r.non_monotonic) {
+    std::string m;
+    for (double x : r.passes_above_failure_kg) m += fmt::format("{}{:.4g}", m.empty() ? "" : ", ", x);
+    std::fprintf(stderr,
+                 "ismc dlcc: %s: non-monotonic response: payloads above the first failure (%.4g kg) pass again "
+                 "(%s kg); dlcc_kg is the capacity below the first failure\n",
+                 law.c_str(), r.first_fail_kg, m.c_str());
+  }
+  if (!r.bracketed)
+    std::fprintf(stderr, "ismc dlcc: %s: every payload up to --max %.4g kg passes; the capacity is at least that\n",
+                 law.c_str(), r.dlcc_kg);
+}
+
+std::string binding_text(const DlccResult& r) {
+  if (!r.bracketed) return "none up to max";
+  const DlccTrial& b = r.binding;
+  std::string s = to_string(b.constraint);
+  if (b.joint > 0) s += fmt::format(" joint {}", b.joint);
+  if (!b.bound.empty() && b.constraint != DlccConstraint::run_stopped) s += " " + b.bound;
+  return s + fmt::format(" at t = {:.3f} s", b.time_s);
+}
+
+std::string compare_table(const std::vector<std::string>& laws, const std::vector<Search>& rows) {
+  std::string out = fmt::format("{:<8} {:>10} {:>10}  {:<44} {:>5}  {}\n", "law", "dlcc [kg]", "fail [kg]",
+                                "binding", "runs", "from path start [kg]");
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const DlccResult& r = rows[i].main;
+    const std::string fail = r.bracketed ? fmt::format("{:.4f}", r.first_fail_kg) : std::string("-");
+    std::string on = "-";
+    if (rows[i].on_path)
+      on = fmt::format("{:.4f} ({})", rows[i].on_path->dlcc_kg, binding_text(*rows[i].on_path));
+    out += fmt::format("{:<8} {:>10.4f} {:>10}  {:<44} {:>5}  {}{}\n", laws[i], r.dlcc_kg, fail, binding_text(r),
+                       r.iterations, on, r.non_monotonic ? "  NON-MONOTONIC" : "");
+  }
+  return out;
+}
+
+void write_outputs(const std::string& dir, const nlohmann::json& j, const std::string& csv) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir))
+    throw InputError(ErrorKind::output, fmt::format("{}: cannot create the output folder: {}", dir,
+                                                    ec ? ec.message() : std::string("not a folder")));
+  write_file_atomic((std::filesystem::path(dir) / "tried.csv").string(), csv);
+  write_file_atomic((std::filesystem::path(dir) / "dlcc.json").string(), j.dump(2) + "\n");
+}
+
+void run_dlcc(const DlccArgs& a) {
+  // Everything the command line says is checked before the scenario is read and anything runs.
+  DlccOptions o;
+  std::optional<DlccCriterion> criterion;
+  if (!a.criterion.empty()) {
+    DlccCriterion c;
+    if (!parse_criterion(a.criterion, c))
+      throw InputError(ErrorKind::usage, fmt::format("--criterion: expected ptp or tracking, found '{}'", a.criterion));
+    criterion = c;
+  }
+  std::optional<ControllerType> law;
+  if (!a.controller.empty()) law = parse_law("--controller", a.controller);
+  std::vector<ControllerType> laws;
+  if (!a.compare.empty()) laws = parse_laws(a.compare);
+  if (a.bound) o.bound_m = *a.bound;
+  o.step_kg = a.step;
+  o.tolerance_kg = a.tolerance;
+  o.max_kg = a.max;
+  o.extra_steps = a.extra_steps;
+  o.threads = a.threads;
+  o.from_path_start = a.from_path_start;
+  if (!a.window.empty()) {
+    const std::vector<double> w = parse_vector("--window", a.window, 2);
+    o.window_start_s = w[0];
+    o.window_end_s = w[1];
+  }
+  if (const std::string bad = check_dlcc_options(o); !bad.empty()) throw InputError(ErrorKind::usage, "--" + bad);
+
+  Scenario sc = load_scenario(a.scenario, a.sets);
+  o.criterion = criterion ? *criterion : default_criterion(sc);
+  if (!a.bound) o.bound_m = default_bound_m(o.criterion);
+  if (law) sc = with_controller(sc, *law);
+  const double run_end = static_cast<double>(sc.expected_samples() - 1) * sc.period_s;
+  if (!(o.window_start_s < run_end))
+    throw InputError(ErrorKind::usage, fmt::format("--window: expected a start before the end of the run ({} s), found {} s",
+                                                   run_end, o.window_start_s));
+
+  nlohmann::json j;
+  std::string csv = csv_header(sc.dof());
+  if (laws.empty()) {
+    const std::string name = to_string(sc.controller);
+    const Search s = search(sc, o, name);
+    j["scenario"] = sc.name;
+    j["source"] = sc.source;
+    j["controller"] = name;
+    j["payload"] = {{"plant", "varied"}, {"nominal", sc.nominal_payload.mass}};
+    j.update(search_json(s, o));
+    csv_rows(csv, name, "main", s.main);
+    if (s.on_path) csv_rows(csv, name, "from_path_start", *s.on_path);
+    warn(name, s.main);
+  } else {
+    std::vector<std::string> names;
+    std::vector<Search> rows;
+    nlohmann::json list = nlohmann::json::array();
+    for (ControllerType t : laws) {
+      std::vector<std::string> kept;
+      const Scenario s = with_controller(sc, t, &kept);
+      const std::string name = to_string(t);
+      rows.push_back(search(s, o, name));
+      names.push_back(name);
+      nlohmann::json row = search_json(rows.back(), o);
+      row["controller"] = name;
+      row["params_from_scenario"] = kept;
+      list.push_back(std::move(row));
+      csv_rows(csv, name, "main", rows.back().main);
+      if (rows.back().on_path) csv_rows(csv, name, "from_path_start", *rows.back().on_path);
+      warn(name, rows.back().main);
+    }
+    j["scenario"] = sc.name;
+    j["source"] = sc.source;
+    j["scenario_controller"] = to_string(sc.controller);
+    j["criterion"] = to_string(o.criterion);
+    j["bound"] = o.bound_m;
+    j["window"] = {o.window_start_s, std::min(o.window_end_s, run_end)};
+    j["from_path_start"] = o.from_path_start;
+    j["compare"] = std::move(list);
+    const std::string table = compare_table(names, rows);
+    if (a.table) {
+      std::fwrite(table.data(), 1, table.size(), stdout);
+    } else {
+      std::fwrite(table.data(), 1, table.size(), stderr);
+    }
+  }
+  if (!a.out.empty()) write_outputs(a.out, j, csv);
+  if (laws.empty() || !a.table) print_json(j);
+}
+
+}  // namespace
+
+void register_dlcc(CLI::App& app) {
+  auto a = std::make_shared<DlccArgs>();
+  CLI::App* cmd = app.add_subcommand("dlcc", "dynamic load carrying capacity of a scenario (Section 4, Fig. 4)");
+  cmd->add_option("scenario", a->scenario, "scenario file (docs/scenario-format.md)")->required();
+  cmd->add_option("--criterion", a->criterion,
+                  "ptp (final tool error, Fig. 4a) or tracking (torque bounds and path error, Fig. 4b); default: ptp "
+                  "for a joint/ptp trajectory, tracking for a Cartesian path");
+  cmd->add_option("--controller", a->controller, "smc, bl_smc, ismc, ctc or pd instead of the scenario's law");
+  cmd->add_option("--bound", a->bound, "error bound in metres (default 0.02 for ptp, 0.010 for tracking)");
+  cmd->add_option("--step", a->step, "coarse scan step (kg)")->capture_default_str();
+  cmd->add_option("--tolerance", a->tolerance, "width of the final bracket (kg)")->capture_default_str();
+  cmd->add_option("--max", a->max, "heaviest payload scanned (kg)")->capture_default_str();
+  cmd->add_option("--extra-steps", a->extra_steps, "scan steps beyond the first failure (non-monotonic check)")
+      ->capture_default_str();
+  cmd->add_option("--threads", a->threads, "worker threads (0: one per hardware thread)")->capture_default_str();
+  cmd->add_option("--window", a->window, "START,END in seconds: the span over which the criterion is evaluated");
+  cmd->add_flag("--from-path-start", a->from_path_start,
+                "tracking: evaluate each run from the first sample at which its tool is within the bound of the path");
+  cmd->add_option("--out", a->out, "write DIR/dlcc.json and DIR/tried.csv");
+  cmd->add_option("--set", a->sets, "override a scenario value before validation, e.g. sim.duration=3 (repeatable)")
+      ->allow_extra_args(false);
+  cmd->add_option("--compare", a->compare, "comma-separated laws, e.g. smc,bl_smc,ismc,ctc,pd: one DLCC each");
+  cmd->add_flag("--table", a->table, "with --compare: print the table on stdout instead of the JSON");
+  cmd->callback([a] { run_dlcc(*a); });
+}
+
+}  // namespace ismc::app

@@ -1,0 +1,370 @@
+// `ismc reproduce`: the runs and DLCC searches (in parallel), the sections of the report, the figures, and
+// the report files written into a staging folder that replaces the target at the end (docs/reproduction.md).
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+#include <cstdio>
+#include <mutex>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "ismc/io/errors.hpp"
+#include "ismc/io/report.hpp"
+#include "reproduce_internal.hpp"
+
+namespace ismc {
+
+namespace reproduce {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+constexpr const char* kExampleFiles[4] = {"two_link_table3_smc.yaml", "two_link_table3_ismc.yaml", "iust6r_ptp.yaml",
+                                          "iust6r_track.yaml"};
+
+bool has_examples(const fs::path& dir) {
+  std::error_code ec;
+  for (const char* f : kExampleFiles)
+    if (!fs::is_regular_file(dir / f, ec)) return false;
+  return true;
+}
+
+/// The examples folder: the one given; else the source tree this program was built from, the folder
+/// beside the program (build/bin/ismc -> examples/), or ./examples.
+fs::path locate_examples(const fs::path& given) {
+  if (!given.empty()) {
+    if (!has_examples(given))
+      throw InputError(ErrorKind::usage,
+                       fmt::format("--examples {}: expected a folder with {}, {}, {} and {}", given.string(),
+                                   kExampleFiles[0], kExampleFiles[1], kExampleFiles[2], kExampleFiles[3]));
+    return fs::absolute(given).lexically_normal();
+  }
+  std::vector<fs::path> candidates;
+  candidates.push_back(fs::path(__FILE__).parent_path().parent_path().parent_path() / "examples");
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    candidates.push_back(exe.parent_path().parent_path().parent_path() / "examples");
+    candidates.push_back(exe.parent_path().parent_path() / "share" / "ismc" / "examples");
+  }
+  candidates.push_back(fs::current_path(ec) / "examples");
+  for (const fs::path& c : candidates)
+    if (has_examples(c)) return fs::absolute(c).lexically_normal();
+  throw InputError(ErrorKind::usage,
+                   fmt::format("cannot find the example scenarios ({} ...); give their folder with --examples",
+                               kExampleFiles[0]));
+}
+
+/// The scenario started on its path: the plant's initial state is the reference's first sample.
+Scenario started_on_path(const Scenario& sc) {
+  Scenario s = sc;
+  s.initial_q = sc.reference.q_start;
+  s.initial_qd = Eigen::VectorXd::Zero(sc.dof());
+  std::visit(
+      [&](const auto& table) {
+        if constexpr (!std::is_same_v<std::decay_t<decltype(table)>, std::monostate>)
+          s.initial_qd = Eigen::VectorXd(table.sample(0).qd);
+      },
+      sc.reference.table);
+  return s;
+}
+
+Scenario with_payload_mass(const Scenario& sc, double kg) {
+  Scenario s = sc;
+  s.robot.payload.mass = kg;
+  return s;
+}
+
+
+}  // namespace
+
+void run_traced(Run& run, const fs::path& scratch) {
+  const fs::path csv = scratch / (run.key + ".csv");
+  run.result = run_scenario(run.scenario, csv.string());
+  run.trace = report::read_numeric_csv(csv);
+  std::error_code ec;
+  fs::remove(csv, ec);
+  run.done = true;
+}
+
+void compute_dlcc(DlccOutcome& out, const Scenario& scenario) {
+  try {
+    out.result = find_dlcc(scenario, out.options);
+    out.computed = true;
+  } catch (const std::exception& e) {
+    out.computed = false;
+    out.error = e.what();
+  }
+}
+
+const char* controller_name(ControllerType t) noexcept {
+  switch (t) {
+    case ControllerType::smc: return "SMC";
+    case ControllerType::bl_smc: return "BL-SMC";
+    case ControllerType::ismc: return "ISMC";
+    case ControllerType::ctc: return "CTC";
+    case ControllerType::pd: return "PD";
+  }
+  return "?";
+}
+
+std::string fmt_kg(double kg) { return fmt::format("{:.3f} kg", kg); }
+
+DlccOptions dlcc_options(DlccCriterion c, bool from_path_start) {
+  DlccOptions o;
+  o.criterion = c;
+  o.bound_m = c == DlccCriterion::ptp ? kPtpDelta_m : kTrackBound_m;
+  o.step_kg = 0.1;
+  o.tolerance_kg = 0.001;
+  o.max_kg = 20.0;  // above the static limit of joint 2 at full reach (9.4 kg, docs/models.md) with margin
+  o.extra_steps = 3;
+  o.from_path_start = from_path_start;
+  o.threads = 1;  // the searches themselves run side by side
+  return o;
+}
+
+std::string dlcc_text(const DlccOutcome& o) {
+  if (!o.computed) return "not computed (" + o.error + ")";
+  const DlccResult& r = o.result;
+  if (!r.bracketed) return fmt::format("above {:.3f} kg (every payload up to the scan's end passed)", o.options.max_kg);
+  if (r.zero_payload_fails) return "none (the arm fails the criterion without payload)";
+  return fmt_kg(r.dlcc_kg);
+}
+
+std::string binding_text(const DlccOutcome& o) {
+  if (!o.computed || !o.result.bracketed) return "none";
+  const DlccTrial& b = o.result.binding;
+  std::string s = to_string(b.constraint);
+  for (char& c : s)
+    if (c == '_') c = ' ';
+  if (b.joint > 0) s += fmt::format(", joint {}", b.joint);
+  if (!b.bound.empty()) s += " (" + b.bound + " bound)";
+  s += fmt::format(" at t = {:.3f} s", b.time_s);
+  if (std::isfinite(b.value) && std::isfinite(b.limit) && b.limit > 0)
+    s += fmt::format(", {:.4f} m > {:.4f} m", b.value, b.limit);
+  return s;
+}
+
+std::vector<double> every(const std::vector<double>& v, std::size_t stride) {
+  std::vector<double> out;
+  if (stride == 0) stride = 1;
+  for (std::size_t i = 0; i < v.size(); i += stride) out.push_back(v[i]);
+  if (!v.empty() && (v.size() - 1) % stride != 0) out.push_back(v.back());
+  return out;
+}
+
+std::vector<double> scaled(const std::vector<double>& v, double k) {
+  std::vector<double> out(v);
+  for (double& x : out) x *= k;
+  return out;
+}
+
+Series line(std::string csv, std::string cols, std::string title, std::string colour, double width, int dash) {
+  Series s;
+  s.csv = std::move(csv);
+  s.columns = std::move(cols);
+  s.title = std::move(title);
+  s.colour = std::move(colour);
+  s.width = width;
+  s.dash = dash;
+  return s;
+}
+
+namespace {
+
+void compute(Results& r, const fs::path& scratch, int threads, bool progress) {
+  const auto t0 = Clock::now();
+  r.threads = threads;
+  r.tl_smc = Run{"two_link_smc", r.tl_smc_file, {}, {}, false};
+  r.tl_ismc = Run{"two_link_ismc", r.tl_ismc_file, {}, {}, false};
+  r.ptp_ismc = Run{"iust6r_ptp_ismc", r.ptp_file, {}, {}, false};
+  r.ptp_smc = Run{"iust6r_ptp_smc", with_controller(r.ptp_file, ControllerType::smc), {}, {}, false};
+  r.track_ismc = Run{"iust6r_track_ismc", r.track_file, {}, {}, false};
+  r.track_on_path = Run{"iust6r_track_ismc_on_path", started_on_path(r.track_file), {}, {}, false};
+
+  const ControllerType all[5] = {ControllerType::smc, ControllerType::bl_smc, ControllerType::ismc,
+                                 ControllerType::ctc, ControllerType::pd};
+  struct Search {
+    std::string key;
+    Scenario scenario;
+  };
+  std::vector<Search> searches;
+  for (const ControllerType c : all) {
+    const std::string n = to_string(c);
+    DlccOutcome& a = r.dlcc["ptp/" + n];
+    a.label = "ptp, final error at the run's end (t = 7 s)";
+    a.controller = c;
+    a.options = dlcc_options(DlccCriterion::ptp, false);
+    searches.push_back({"ptp/" + n, with_controller(r.ptp_file, c)});
+    DlccOutcome& b = r.dlcc["track_path_start/" + n];
+    b.label = "tracking, window opened when the tool first comes within the bound of the path";
+    b.controller = c;
+    b.options = dlcc_options(DlccCriterion::tracking, true);
+    searches.push_back({"track_path_start/" + n, with_controller(r.track_file, c)});
+    DlccOutcome& w = r.dlcc["track_whole/" + n];
+    w.label = "tracking, whole run from the printed x(0)";
+    w.controller = c;
+    w.options = dlcc_options(DlccCriterion::tracking, false);
+    searches.push_back({"track_whole/" + n, with_controller(r.track_file, c)});
+  }
+  {
+    DlccOutcome& e = r.dlcc["ptp_end_of_motion/ismc"];
+    e.label = "ptp, final error at the end of the motion (t = 6 s)";
+    e.controller = ControllerType::ismc;
+    e.options = dlcc_options(DlccCriterion::ptp, false);
+    e.options.window_end_s = 6.0;
+    searches.push_back({"ptp_end_of_motion/ismc", r.ptp_file});
+    DlccOutcome& o = r.dlcc["track_on_path_whole/ismc"];
+    o.label = "tracking, whole run, the arm started on the path";
+    o.controller = ControllerType::ismc;
+    o.options = dlcc_options(DlccCriterion::tracking, false);
+    searches.push_back({"track_on_path_whole/ismc", started_on_path(r.track_file)});
+    // The armature (reflected rotor inertia) of iust6r is derived, not published: the same PTP search on the arm
+    // without it, plant and controller model alike, measures how much the capacity owes to it.
+    DlccOutcome& z = r.dlcc["ptp_no_armature/ismc"];
+    z.label = "ptp, final error at t = 7 s, iust6r without armature";
+    z.controller = ControllerType::ismc;
+    z.options = dlcc_options(DlccCriterion::ptp, false);
+    Scenario bare = r.ptp_file;
+    for (LinkParams<double>& l : bare.robot.links) l.armature = 0.0;
+    searches.push_back({"ptp_no_armature/ismc", std::move(bare)});
+  }
+
+  std::vector<report::Task> tasks;
+  for (Search& s : searches) {
+    DlccOutcome* out = &r.dlcc.at(s.key);
+    const Scenario* sc = &s.scenario;
+    tasks.push_back({"DLCC " + s.key, [out, sc] { compute_dlcc(*out, *sc); }});
+  }
+  for (Run* run : {&r.tl_smc, &r.tl_ismc, &r.ptp_ismc, &r.ptp_smc, &r.track_ismc, &r.track_on_path})
+    tasks.push_back({"run " + run->key, [run, &scratch] { run_traced(*run, scratch); }});
+
+  std::mutex mu;
+  const auto show = [&](int done, int total, const std::string& label) {
+    if (!progress) return;
+    std::fprintf(stderr, "\rreproduce: %3d/%d %-60.60s", done, total, label.c_str());
+    std::fflush(stderr);
+  };
+  report::run_tasks(tasks, threads, show);
+
+  // The ISMC cases at their computed capacity (Fig. 17 shows the control inputs at the DLCC).
+  std::vector<report::Task> second;
+  const auto capacity = [](const DlccOutcome& o) {
+    return o.computed && o.result.bracketed && !o.result.zero_payload_fails && o.result.dlcc_kg > 0.0;
+  };
+  if (const DlccOutcome& p = r.dlcc.at("ptp/ismc"); capacity(p)) {
+    r.ptp_at_dlcc = Run{"iust6r_ptp_ismc_at_dlcc", with_payload_mass(r.ptp_file, p.result.dlcc_kg), {}, {}, false};
+    second.push_back({"run " + r.ptp_at_dlcc.key, [&r, &scratch] { run_traced(r.ptp_at_dlcc, scratch); }});
+  }
+  if (const DlccOutcome& t = r.dlcc.at("track_path_start/ismc"); capacity(t)) {
+    r.track_at_dlcc =
+        Run{"iust6r_track_ismc_at_dlcc", with_payload_mass(r.track_file, t.result.dlcc_kg), {}, {}, false};
+    second.push_back({"run " + r.track_at_dlcc.key, [&r, &scratch] { run_traced(r.track_at_dlcc, scratch); }});
+  }
+  report::run_tasks(second, threads, show);
+  if (progress) std::fprintf(stderr, "\r%-80s\r", "");
+  r.compute_s = seconds_since(t0);
+}
+
+void draw_figures(Context& ctx, const fs::path& gnuplot, const std::string& terminal, int threads, bool progress) {
+  std::vector<report::Task> tasks;
+  for (const Figure& f : ctx.figures) {
+    const fs::path png(f.png);
+    const fs::path script = fs::path("figures") / "gnuplot" / (png.stem().string() + ".gp");
+    report::write_text(ctx.root / script, report::gnuplot_script(f, terminal));
+    const fs::path root = ctx.root;
+    tasks.push_back({"figure " + f.png, [gnuplot, script, root, png] { report::run_gnuplot(gnuplot, script, root, png); }});
+  }
+  const auto show = [&](int done, int total, const std::string& label) {
+    if (!progress) return;
+    std::fprintf(stderr, "\rreproduce: %3d/%d %-60.60s", done, total, label.c_str());
+    std::fflush(stderr);
+  };
+  report::run_tasks(tasks, threads, show);
+  if (progress) std::fprintf(stderr, "\r%-80s\r", "");
+}
+
+}  // namespace
+
+}  // namespace reproduce
+
+ReproduceSummary reproduce_paper(const ReproduceOptions& options) {
+  using namespace reproduce;
+  const auto t0 = Clock::now();
+  const fs::path gnuplot = report::require_gnuplot();
+  const std::string terminal = report::png_terminal(gnuplot);
+  Results r;
+  r.examples = locate_examples(options.examples);
+  r.tl_smc_file = load_scenario((r.examples / kExampleFiles[0]).string());
+  r.tl_ismc_file = load_scenario((r.examples / kExampleFiles[1]).string());
+  r.ptp_file = load_scenario((r.examples / kExampleFiles[2]).string());
+  r.track_file = load_scenario((r.examples / kExampleFiles[3]).string());
+
+  report::StagedDirectory out(options.out);
+  const fs::path scratch = out.path() / ".scratch";
+  fs::create_directories(scratch);
+  const int threads = options.threads > 0 ? options.threads
+                                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  compute(r, scratch, threads, options.progress);
+  report::check_interrupted();
+
+  Context ctx;
+  ctx.root = out.path();
+  report::Document& doc = ctx.doc;
+  doc.heading(1, "Korayem et al. (2017), ISMC on a 6R manipulator: the results rebuilt");
+  doc.paragraph(
+      "This report is written by `ismc reproduce`. It recomputes the results of M. H. Korayem, S. R. Nekoo, "
+      "A. Khademi, F. Abdollahi, \"Design and implementation of improved sliding mode controller on 6R "
+      "manipulator\", Journal of Theoretical and Applied Mechanics 55(1), 265-280, 2017, from this project's "
+      "models, controllers and simulator, and puts each of our numbers beside the paper's. No number here was "
+      "adjusted to match the paper; where we differ, the section \"Where we differ and why\" says by how much and "
+      "what the paper leaves open. Every table has a CSV with its exact numbers and every figure the CSV it was "
+      "drawn from, in `data/`; the gnuplot scripts are in `figures/gnuplot/`.");
+  doc.paragraph(fmt::format("Example scenarios used: `{}` ({}, {}, {}, {}).", r.examples.string(), kExampleFiles[0],
+                            kExampleFiles[1], kExampleFiles[2], kExampleFiles[3]));
+  const std::size_t timing_paragraph = doc.paragraph("");
+
+  section_w(ctx);
+  section_two_link(ctx, r);
+  section_ptp(ctx, r);
+  section_tracking(ctx, r);
+  section_dlcc_table(ctx, r);
+  section_differences(ctx, r);
+  report::check_interrupted();
+
+  const auto t_fig = Clock::now();
+  draw_figures(ctx, gnuplot, terminal, threads, options.progress);
+  const double fig_s = seconds_since(t_fig);
+
+  const double total_s = seconds_since(t0);
+  const std::string timing = fmt::format(
+      "Run time: {:.1f} s from start to the report files on this machine ({} worker threads, {} hardware "
+      "threads): {:.1f} s of simulations and DLCC searches, {:.1f} s for the {} figures (gnuplot, terminal `{}`).",
+      total_s, threads, std::max(1u, std::thread::hardware_concurrency()), r.compute_s, fig_s, ctx.figures.size(),
+      terminal);
+  doc.set_paragraph(timing_paragraph, timing);
+  doc.heading(2, "Run time");
+  doc.paragraph(timing);
+
+  report::write_text(ctx.root / "report.md", doc.markdown());
+  report::write_text(ctx.root / "report.html", doc.html(ctx.root, "ISMC on a 6R manipulator: the results rebuilt"));
+  std::error_code ec;
+  fs::remove_all(scratch, ec);
+  out.commit();
+
+  ReproduceSummary s;
+  s.folder = out.target();
+  s.markdown = out.target() / "report.md";
+  s.html = out.target() / "report.html";
+  s.figures = static_cast<int>(ctx.figures.size());
+  s.csv_files = static_cast<int>(ctx.csv_files.size());
+  s.seconds = seconds_since(t0);
+  return s;
+}
+
+}  // namespace ismc

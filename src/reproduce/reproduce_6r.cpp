@@ -1,0 +1,492 @@
+// Section 6.2 of the paper: the 6R arm, point to point (Figs. 11-13, DLCC 920 g) and trajectory tracking
+// (Figs. 14-17, DLCC 700 g), and the DLCC of every controller on both cases.
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "ismc/sim/actuator.hpp"
+#include "reproduce_internal.hpp"
+
+namespace ismc::reproduce {
+
+namespace {
+
+constexpr double kDeg = 180.0 / std::numbers::pi;
+
+std::string run_state(const Run& r) {
+  if (!r.done) return "not run";
+  if (r.result.ok) return fmt::format("completed ({:.0f} s)", r.result.duration_s);
+  return fmt::format("**stopped** at t = {:.3f} s ({}{}{})", r.result.fail_time_s, r.result.status,
+                     r.result.fail_quantity.empty() ? "" : ", " + r.result.fail_quantity,
+                     r.result.controller_status.empty() ? "" : ", controller: " + r.result.controller_status);
+}
+
+/// Eq. (4.1) at the run's joint speeds: {lower, upper} of joint j (0-based) per sample.
+std::pair<std::vector<double>, std::vector<double>> motor_bound_curves(const Run& r, int j) {
+  const LinkParams<double>& l = r.scenario.robot.links[static_cast<std::size_t>(j)];
+  const std::vector<double>& qd = r.col(fmt::format("qd{}", j + 1));
+  std::vector<double> lo(qd.size()), hi(qd.size());
+  for (std::size_t i = 0; i < qd.size(); ++i) {
+    const TorqueBounds<double> b = motor_bounds(l, qd[i]);
+    lo[i] = b.lower;
+    hi[i] = b.upper;
+  }
+  return {lo, hi};
+}
+
+std::vector<double> path_error(const Run& r) {
+  const auto& x = r.col("ee_x");
+  const auto& y = r.col("ee_y");
+  const auto& z = r.col("ee_z");
+  const auto& xd = r.col("ee_x_des");
+  const auto& yd = r.col("ee_y_des");
+  const auto& zd = r.col("ee_z_des");
+  std::vector<double> e(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i)
+    e[i] = std::sqrt((x[i] - xd[i]) * (x[i] - xd[i]) + (y[i] - yd[i]) * (y[i] - yd[i]) + (z[i] - zd[i]) * (z[i] - zd[i]));
+  return e;
+}
+
+/// The path figure: a 3D view and x, y, z against time, the desired path and the runs (every 10th sample).
+void path_figure(Context& ctx, const std::string& name, const std::string& title, const std::string& caption,
+                 const Run& ref, const std::vector<std::pair<const Run*, std::string>>& runs,
+                 const std::vector<std::string>& colours) {
+  Columns c;
+  const std::size_t k = 10;
+  c.add("t", every(ref.col("t"), k));
+  c.add("x_des", every(ref.col("ee_x_des"), k));
+  c.add("y_des", every(ref.col("ee_y_des"), k));
+  c.add("z_des", every(ref.col("ee_z_des"), k));
+  for (const auto& [run, label] : runs) {
+    c.add("x_" + label, every(run->col("ee_x"), k));
+    c.add("y_" + label, every(run->col("ee_y"), k));
+    c.add("z_" + label, every(run->col("ee_z"), k));
+  }
+  const std::string csv = "data/" + name + ".csv";
+  ctx.csv(csv, c.csv());
+  const auto legend = [](std::string label) {
+    for (char& ch : label)
+      if (ch == '_') ch = ' ';
+    return label;
+  };
+  Figure f;
+  f.png = "figures/" + name + ".png";
+  f.width = 1200;
+  f.height = 560;
+  f.cols = 2;
+  f.title = title;
+  Panel p;
+  p.title = "3D view";
+  p.three_d = true;
+  p.xlabel = "x (m)";
+  p.ylabel = "y (m)";
+  p.zlabel = "z (m)";
+  p.key = "top left";
+  p.extra = "set xyplane relative 0.05\nset grid x y z vertical";
+  p.series.push_back(line(csv, "2:3:4", "desired", kRefColour, 2.0, 2));
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const std::size_t col = 5 + 3 * i;
+    p.series.push_back(line(csv, fmt::format("{}:{}:{}", col, col + 1, col + 2), legend(runs[i].second), colours[i], 1.6));
+    Series start = line(csv, fmt::format("{}:{}:($0 == 0 ? ${} : NaN)", col, col + 1, col + 2), "", colours[i], 1.0);
+    start.style = "points";  // the run's first point
+    p.series.push_back(start);
+  }
+  Panel q;
+  q.title = "coordinates against time (desired dashed)";
+  q.xlabel = "t (s)";
+  q.ylabel = "tool position (m)";
+  q.key = "outside right top";
+  const char* axis[3] = {"x", "y", "z"};
+  const int dashes[3] = {1, 4, 5};  // x solid, y dash-dot, z dash-dot-dot; colour tells the run
+  for (int a = 0; a < 3; ++a) {
+    q.series.push_back(line(csv, fmt::format("1:{}", 2 + a), a == 0 ? "desired" : "", kRefColour, 1.6, 2));
+    for (std::size_t i = 0; i < runs.size(); ++i)
+      q.series.push_back(line(csv, fmt::format("1:{}", 5 + 3 * i + static_cast<std::size_t>(a)),
+                              fmt::format("{} {}", axis[a], legend(runs[i].second)), colours[i], 1.4, dashes[a]));
+  }
+  f.panels = {p, q};
+  ctx.figure(f, caption, csv);
+}
+
+/// Joint angles (deg) or speeds (rad/s) of one run against the reference, one curve per joint.
+void joints_figure(Context& ctx, const std::string& name, const std::string& title, const std::string& caption,
+                   const Run& run, bool speeds) {
+  Columns c;
+  c.add("t", run.col("t"));
+  for (int j = 1; j <= 6; ++j) {
+    if (speeds) {
+      c.add(fmt::format("qd{}", j), run.col(fmt::format("qd{}", j)));
+      c.add(fmt::format("qd_des{}", j), run.col(fmt::format("qddes{}", j)));
+    } else {
+      c.add(fmt::format("q{}_deg", j), scaled(run.col(fmt::format("q{}", j)), kDeg));
+      c.add(fmt::format("q_des{}_deg", j), scaled(run.col(fmt::format("qdes{}", j)), kDeg));
+    }
+  }
+  const std::string csv = "data/" + name + ".csv";
+  ctx.csv(csv, c.csv());
+  Figure f;
+  f.png = "figures/" + name + ".png";
+  f.height = 640;
+  Panel p;
+  p.title = title;
+  p.xlabel = "t (s)";
+  p.ylabel = speeds ? "joint speed (rad/s)" : "joint angle (deg)";
+  p.key = "outside right top";
+  for (int j = 0; j < 6; ++j) {
+    p.series.push_back(line(csv, fmt::format("1:{}", 2 + 2 * j), speeds ? fmt::format("qd_{}", j + 1) : fmt::format("q_{}", j + 1),
+                            kJointColours[j], 1.8));
+    p.series.push_back(line(csv, fmt::format("1:{}", 3 + 2 * j), j == 0 ? "reference (dashed)" : "", kJointColours[j], 1.0, 2));
+  }
+  f.panels.push_back(p);
+  ctx.figure(f, caption, csv);
+}
+
+/// Six panels of commanded torques with the eq. (4.1) bounds of `bounds_of` drawn.
+void torque_figure(Context& ctx, const std::string& name, const std::string& title, const std::string& caption,
+                   const std::vector<std::pair<const Run*, std::string>>& runs, const std::vector<std::string>& colours,
+                   const Run& bounds_of) {
+  Columns c;
+  c.add("t", bounds_of.col("t"));
+  for (int j = 1; j <= 6; ++j) {
+    for (const auto& [run, label] : runs) c.add(fmt::format("u{}_{}", j, label), run->col(fmt::format("ucmd{}", j)));
+    auto [lo, hi] = motor_bound_curves(bounds_of, j - 1);
+    c.add(fmt::format("u{}_min", j), std::move(lo));
+    c.add(fmt::format("u{}_max", j), std::move(hi));
+  }
+  const std::string csv = "data/" + name + ".csv";
+  ctx.csv(csv, c.csv());
+  Figure f;
+  f.png = "figures/" + name + ".png";
+  f.width = 1100;
+  f.height = 1000;
+  f.rows = 3;
+  f.cols = 2;
+  f.title = title;
+  const std::size_t per = runs.size() + 2;
+  for (int j = 0; j < 6; ++j) {
+    Panel p;
+    p.title = fmt::format("joint {} (u_s = {} N m)", j + 1,
+                          bounds_of.scenario.robot.links[static_cast<std::size_t>(j)].stall_torque);
+    p.xlabel = "t (s)";
+    p.ylabel = fmt::format("u_{} (N m)", j + 1);
+    p.key = j == 0 ? "top right" : "off";
+    const std::size_t base = 2 + per * static_cast<std::size_t>(j);
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      std::string label = runs[i].second;
+      for (char& ch : label)
+        if (ch == '_') ch = ' ';
+      p.series.push_back(line(csv, fmt::format("1:{}", base + i), label, colours[i], i == 0 ? 1.0 : 1.6));
+    }
+    p.series.push_back(line(csv, fmt::format("1:{}", base + runs.size()), "eq. (4.1) bounds", kBoundColour, 1.4, 2));
+    p.series.push_back(line(csv, fmt::format("1:{}", base + runs.size() + 1), "", kBoundColour, 1.4, 2));
+    f.panels.push_back(p);
+  }
+  ctx.figure(f, caption, csv);
+}
+
+/// The payloads a search tried (data/dlcc_<case>_<controller>.csv).
+std::string trials_csv(Context& ctx, const std::string& key, const DlccOutcome& o) {
+  std::string name = key;
+  for (char& ch : name)
+    if (ch == '/') ch = '_';
+  const std::string rel = "data/dlcc_" + name + ".csv";
+  Table t;
+  t.header = {"mass_kg", "pass", "final_error_m", "max_path_error_m", "window_start_s", "window_end_s",
+              "first_bound_joint", "first_bound_time_s", "constraint", "joint", "time_s", "bound", "phase", "status"};
+  if (o.computed)
+    for (const DlccTrial& tr : o.result.tried)
+      t.rows.push_back({Cell::num(tr.mass_kg, 4), Cell::num(tr.pass ? 1 : 0, 0), Cell::num(tr.final_ee_error_m, 6),
+                        Cell::num(tr.max_path_error_m, 6), Cell::num(tr.window_start_s, 3), Cell::num(tr.window_end_s, 3),
+                        Cell::num(tr.first_bound_joint, 0), Cell::num(tr.first_bound_time_s, 3),
+                        Cell::str(to_string(tr.constraint)), Cell::num(tr.joint, 0), Cell::num(tr.time_s, 3),
+                        Cell::str(tr.bound), Cell::str(tr.phase), Cell::str(tr.status)});
+  ctx.csv(rel, t.csv());
+  return rel;
+}
+
+/// Metric against payload for the searches of one case, all controllers, with the bound drawn.
+void dlcc_scan_figure(Context& ctx, const Results& r, const std::string& case_key, const std::string& name,
+                      const std::string& title, const std::string& ylabel, int metric_col, double bound_mm,
+                      const std::string& caption) {
+  Figure f;
+  f.png = "figures/" + name + ".png";
+  Panel p;
+  p.title = title;
+  p.xlabel = "payload (kg)";
+  p.ylabel = ylabel;
+  p.log_y = true;
+  p.key = "bottom right";
+  const ControllerType all[5] = {ControllerType::smc, ControllerType::bl_smc, ControllerType::ismc, ControllerType::ctc,
+                                 ControllerType::pd};
+  const char* colours[5] = {kSmcColour, kJointColours[2], kIsmcColour, kJointColours[4], kJointColours[5]};
+  std::string first_csv;
+  for (int i = 0; i < 5; ++i) {
+    const std::string key = case_key + "/" + to_string(all[i]);
+    const DlccOutcome& o = r.dlcc.at(key);
+    const std::string csv = trials_csv(ctx, key, o);
+    if (first_csv.empty()) first_csv = csv;
+    if (!o.computed || o.result.tried.empty()) continue;
+    Series s = line(csv, fmt::format("1:(${}*1000)", metric_col), controller_name(all[i]), colours[i], 1.4);
+    s.style = "linespoints";
+    p.series.push_back(s);
+  }
+  p.hlines.push_back({bound_mm, fmt::format("bound {} mm", bound_mm), kRefColour, 2});
+  f.panels.push_back(p);
+  ctx.figure(f, caption, first_csv.substr(0, first_csv.rfind('_')) + "_<controller>.csv");
+}
+
+Cell kg_cell(const DlccOutcome& o) {
+  if (!o.computed) return Cell::str("not computed");
+  if (!o.result.bracketed) return Cell::str(fmt::format("> {:.1f}", o.options.max_kg));
+  if (o.result.zero_payload_fails) return Cell::str("none: fails at 0 kg");
+  return Cell::num(o.result.dlcc_kg, 3);
+}
+
+std::string kept_text(const Scenario& from, ControllerType to) {
+  std::vector<std::string> kept;
+  (void)with_controller(from, to, &kept);
+  std::string s;
+  for (const std::string& k : kept) s += (s.empty() ? "" : ", ") + k;
+  return s.empty() ? "none" : s;
+}
+
+}  // namespace
+
+void section_ptp(Context& ctx, const Results& r) {
+  Document& doc = ctx.doc;
+  const Run& ismc = r.ptp_ismc;
+  const Run& smc = r.ptp_smc;
+  doc.heading(2, "3. Section 6.2.1: the 6R arm, point to point from A to B in 6 s (Figs. 11-13, DLCC 920 g)");
+  doc.paragraph(fmt::format(
+      "Scenario `iust6r_ptp.yaml`: A(0.0533, 0.4585, 0.4033) m to B(0.5264, 0.07115, 0.5885) m in 6 s by a "
+      "rest-to-rest quintic in joint space between inverse-kinematics solutions of A and B, then 1 s at rest; "
+      "the arm starts at rest at A; ISMC with the gains of Table 5; the motors of Table 4 clip the torque by "
+      "eq. (4.1). The paper gives no gains for its SMC of Fig. 13; ours keeps the parameters the two laws share "
+      "({}) and SMC's default floor k = 10 rad/s^2, so its switching gain is K = max(k, f_b). ISMC run: {}; "
+      "SMC run: {}.",
+      kept_text(r.ptp_file, ControllerType::smc), run_state(ismc), run_state(smc)));
+  path_figure(ctx, "fig11_6r_ptp_path", "Fig. 11: end-effector path, 6R point to point A -> B",
+              "Fig. 11 (paper) / ours: the tool's path from A to B under ISMC and SMC with the desired one (the "
+              "tool point of the joint reference; every 10th sample).",
+              ismc, {{&ismc, "ISMC"}, {&smc, "SMC"}}, {kIsmcColour, kSmcColour});
+  joints_figure(ctx, "fig12_6r_ptp_angles", "Fig. 12: joint angles, 6R point to point, ISMC",
+                "Fig. 12 (paper) / ours: the six joint angles under ISMC (solid) and their reference (dashed).", ismc,
+                false);
+  torque_figure(ctx, "fig13_6r_ptp_torques", "Fig. 13: actuator torques, SMC against ISMC, 6R point to point",
+                "Fig. 13 (paper) / ours: commanded torque of each joint under SMC and ISMC, with the eq. (4.1) "
+                "bounds of Table 4's motors at the ISMC run's joint speeds.",
+                {{&smc, "SMC"}, {&ismc, "ISMC"}}, {kSmcColour, kIsmcColour}, ismc);
+  {
+    Table t;
+    t.header = {"joint", "u_s (N m)", "max |u| SMC (N m)", "max |u| ISMC (N m)", "chattering SMC (N m/s)",
+                "chattering ISMC (N m/s)"};
+    for (int j = 0; j < 6; ++j)
+      t.rows.push_back({Cell::num(j + 1, 0), Cell::num(r.ptp_file.robot.links[static_cast<std::size_t>(j)].stall_torque, 1),
+                        Cell::num(smc.result.max_abs_torque(j), 3), Cell::num(ismc.result.max_abs_torque(j), 3),
+                        Cell::num(smc.result.chattering_index(j), 1), Cell::num(ismc.result.chattering_index(j), 4)});
+    ctx.table("6R point to point without payload: peak commanded torque and chattering index per joint", t,
+              "data/table_6r_ptp_torques.csv");
+  }
+  const DlccOutcome& d = r.dlcc.at("ptp/ismc");
+  const DlccOutcome& d6 = r.dlcc.at("ptp_end_of_motion/ismc");
+  {
+    Table t;
+    t.header = {"quantity", "ours", "paper"};
+    t.rows.push_back({Cell::str("final tool error without payload, ISMC (m)"), Cell::num(ismc.result.final_ee_error, 4),
+                      Cell::str("not given")});
+    t.rows.push_back({Cell::str("final tool error without payload, SMC (m)"), Cell::num(smc.result.final_ee_error, 4),
+                      Cell::str("not given")});
+    t.rows.push_back({Cell::str("DLCC, ISMC, delta = 0.02 m at t = 7 s (kg)"), kg_cell(d), Cell::num(kPaperPtpDlccKg, 3)});
+    t.rows.push_back({Cell::str("DLCC, ISMC, delta = 0.02 m at t = 6 s, the end of the motion (kg)"), kg_cell(d6),
+                      Cell::num(kPaperPtpDlccKg, 3)});
+    t.rows.push_back({Cell::str("binding constraint at the DLCC (t = 7 s reading)"), Cell::str(binding_text(d)),
+                      Cell::str("final-point error")});
+    t.rows.push_back({Cell::str("closed-loop runs of the search"),
+                      d.computed ? Cell::num(d.result.iterations, 0) : Cell::str("not computed"), Cell::str("not given")});
+    ctx.table("6R point to point: the DLCC with delta = 0.02 m of tool position error (the paper: about 920 g)", t,
+              "data/table_6r_ptp_dlcc.csv");
+  }
+  if (d.computed) {
+    doc.paragraph(fmt::format(
+        "The search raises the payload in steps of {:.1f} kg, bisects the bracketing step to {:.0f} g, and re-runs "
+        "{:.0f} steps beyond the first failure to detect a non-monotonic response ({}). Our ISMC capacity is {} "
+        "against the paper's 920 g; \"Where we differ\" lists what the paper leaves open (first of all the 6R's "
+        "inertial parameters, which it does not publish).",
+        d.options.step_kg, d.options.tolerance_kg * 1e3, static_cast<double>(d.options.extra_steps),
+        d.result.non_monotonic ? "**found**: some payload above a failure passed" : "none found", dlcc_text(d)));
+  } else {
+    doc.paragraph("The DLCC search did not run to a result: " + d.error + ". No capacity is printed.");
+  }
+  if (r.ptp_at_dlcc.done) {
+    joints_figure(ctx, "fig12b_6r_ptp_angles_at_dlcc",
+                  fmt::format("Joint angles at the ISMC DLCC payload ({})", fmt_kg(r.ptp_at_dlcc.scenario.robot.payload.mass)),
+                  fmt::format("Ours (no counterpart in the paper): joint angles under ISMC carrying the DLCC payload "
+                              "{}; final tool error {:.4f} m.",
+                              fmt_kg(r.ptp_at_dlcc.scenario.robot.payload.mass), r.ptp_at_dlcc.result.final_ee_error),
+                  r.ptp_at_dlcc, false);
+  }
+  dlcc_scan_figure(ctx, r, "ptp", "fig_dlcc_ptp_scan", "DLCC search, 6R point to point: final tool error against payload",
+                   "final tool error (mm)", 3, kPtpDelta_m * 1e3,
+                   "Ours: the tool error at t = 7 s of every payload the DLCC searches tried, each controller, "
+                   "with the bound delta = 20 mm.");
+}
+
+void section_tracking(Context& ctx, const Results& r) {
+  Document& doc = ctx.doc;
+  const Run& ismc = r.track_ismc;
+  const Run& on_path = r.track_on_path;
+  doc.heading(2, "4. Section 6.2.2: the 6R arm, trajectory tracking (Figs. 14-17, DLCC 700 g)");
+  const std::vector<double> e = ismc.done ? path_error(ismc) : std::vector<double>{};
+  double t_in = -1.0;
+  for (std::size_t i = 0; i < e.size(); ++i)
+    if (e[i] <= kTrackBound_m) {
+      t_in = ismc.col("t")[i];
+      break;
+    }
+  doc.paragraph(fmt::format(
+      "Scenario `iust6r_track.yaml`: the printed polynomials x_e(t), y_e(t), z_e(t) for 3 s, held for 1 s more, "
+      "the joint reference by differential inverse kinematics from the path's first point, ISMC with the gains of "
+      "Table 6, and the printed initial state x(0) = (-0.1, -0.44, 0.2, 0.65, -1.1, 0) rad at rest, whose tool "
+      "point is {:.3f} m from the path's start. Run from x(0): {}{}. Run started on the path (same scenario, the "
+      "arm at the reference's first sample): {}.",
+      e.empty() ? std::nan("") : e.front(), run_state(ismc),
+      t_in >= 0 ? fmt::format("; the tool first comes within 10 mm of the path at t = {:.3f} s", t_in)
+                : std::string("; the tool never comes within 10 mm of the path"),
+      run_state(on_path)));
+  const DlccOutcome& dp = r.dlcc.at("track_path_start/ismc");
+  const DlccOutcome& dw = r.dlcc.at("track_whole/ismc");
+  const DlccOutcome& don = r.dlcc.at("track_on_path_whole/ismc");
+  const Run* at = r.track_at_dlcc.done ? &r.track_at_dlcc : nullptr;
+
+  std::vector<std::pair<const Run*, std::string>> runs = {{&ismc, "ISMC_from_x(0)"}, {&on_path, "ISMC_started_on_path"}};
+  path_figure(ctx, "fig14_6r_track_path", "Fig. 14: end-effector path, 6R tracking",
+              "Fig. 14 (paper) / ours: the printed path (a straight segment) and the tool under ISMC, from the "
+              "printed x(0) and from a start on the path (first points marked).",
+              ismc, runs, {kIsmcColour, kExtraColour});
+  joints_figure(ctx, "fig15_6r_track_angles", "Fig. 15: joint angles, 6R tracking, ISMC from x(0)",
+                "Fig. 15 (paper) / ours: the joint angles under ISMC from the printed x(0) (solid) and the joint "
+                "reference (dashed).",
+                ismc, false);
+  joints_figure(ctx, "fig16_6r_track_velocities", "Fig. 16: joint speeds, 6R tracking, ISMC from x(0)",
+                "Fig. 16 (paper) / ours: the joint speeds under ISMC from x(0) (solid) and the reference speeds "
+                "(dashed).",
+                ismc, true);
+  if (at != nullptr) {
+    torque_figure(ctx, "fig17_6r_track_torques",
+                  fmt::format("Fig. 17: control inputs, 6R tracking, ISMC (eq. (4.1) bounds at the {} run)",
+                              fmt_kg(at->scenario.robot.payload.mass)),
+                  fmt::format("Fig. 17 (paper) / ours: commanded torques under ISMC from x(0) without payload and "
+                              "carrying the from-the-path-start DLCC payload {}, with the eq. (4.1) bounds at the "
+                              "joint speeds of the loaded run.",
+                              fmt_kg(at->scenario.robot.payload.mass)),
+                  {{&ismc, "ISMC_0_kg"}, {at, "ISMC_at_DLCC"}}, {kIsmcColour, kExtraColour}, *at);
+  } else {
+    torque_figure(ctx, "fig17_6r_track_torques", "Fig. 17: control inputs, 6R tracking, ISMC",
+                  "Fig. 17 (paper) / ours: commanded torques under ISMC from x(0) without payload, with the eq. (4.1) "
+                  "bounds at the run's joint speeds (no DLCC payload run: the DLCC was not computed).",
+                  {{&ismc, "ISMC_0_kg"}}, {kIsmcColour}, ismc);
+  }
+  {
+    Table t;
+    t.header = {"quantity", "ours", "paper"};
+    t.rows.push_back({Cell::str("DLCC, ISMC, 10 mm, window from the first sample within 10 mm of the path (kg) - "
+                                "**compared with the paper**"),
+                      kg_cell(dp), Cell::num(kPaperTrackDlccKg, 3)});
+    t.rows.push_back({Cell::str("binding constraint (window from the path start)"), Cell::str(binding_text(dp)),
+                      Cell::str("torque bound, motor 3 (lower bound)")});
+    t.rows.push_back({Cell::str("DLCC, ISMC, 10 mm, whole run from x(0) (kg)"), kg_cell(dw), Cell::num(kPaperTrackDlccKg, 3)});
+    t.rows.push_back({Cell::str("binding constraint (whole run)"), Cell::str(binding_text(dw)),
+                      Cell::str("torque bound, motor 3 (lower bound)")});
+    t.rows.push_back({Cell::str("DLCC, ISMC, 10 mm, whole run, the arm started on the path (kg)"), kg_cell(don),
+                      Cell::num(kPaperTrackDlccKg, 3)});
+    t.rows.push_back({Cell::str("binding constraint (started on the path)"), Cell::str(binding_text(don)),
+                      Cell::str("torque bound, motor 3 (lower bound)")});
+    ctx.table("6R tracking: the DLCC with a 10 mm path-error bound and the eq. (4.1) torque bounds (the paper: 700 g, "
+              "motor 3 at its lower bound)",
+              t, "data/table_6r_track_dlcc.csv");
+  }
+  doc.paragraph(
+      "Which result is compared with the paper's 700 g: the one whose window opens when the tool first comes within "
+      "10 mm of the path. The whole-run criterion cannot be met from the printed x(0) at any payload, because the "
+      "tool starts well outside the 10 mm bound (see \"Where we differ\"); its result (above) only says so. The "
+      "paper reports a capacity, so either its criterion left that start-up out or its run did not start at the "
+      "printed x(0). The run started on the path is a third reading, given for comparison. This choice was made "
+      "before any number was computed and is not changed by them.");
+  if (dp.computed && dp.result.bracketed) {
+    const DlccTrial& b = dp.result.binding;
+    const bool motor3_lower = b.constraint == DlccConstraint::torque_bound && b.joint == 3 && b.bound == "lower";
+    doc.paragraph(fmt::format(
+        "Binding motor: the paper finds motor 3 at its lower bound; our search ends on {} ({}).", binding_text(dp),
+        motor3_lower ? "the same motor and bound" : "not the paper's motor 3 at its lower bound"));
+  }
+  dlcc_scan_figure(ctx, r, "track_path_start", "fig_dlcc_track_scan",
+                   "DLCC search, 6R tracking: largest path error in the window against payload", "max path error (mm)",
+                   4, kTrackBound_m * 1e3,
+                   "Ours: the largest path error inside the window (opened when the tool first comes within 10 mm of "
+                   "the path) of every payload the DLCC searches tried, each controller, with the 10 mm bound; a "
+                   "payload also fails when a command reaches an eq. (4.1) bound (see the CSVs).");
+}
+
+void section_dlcc_table(Context& ctx, const Results& r) {
+  Document& doc = ctx.doc;
+  doc.heading(2, "5. DLCC of every controller on both 6R cases");
+  doc.paragraph(fmt::format(
+      "The paper gives the DLCC of ISMC only. The same searches for the other laws, each on the same scenario with "
+      "the parameters it shares with ISMC kept (`with_controller()` of `analysis/dlcc.hpp`: SMC and BL-SMC keep "
+      "{}, CTC and PD keep {}) and its defaults otherwise (SMC k = 10 rad/s^2; BL-SMC Phi = 0.1 rad/s; CTC Kp = 100 "
+      "1/s^2, Kd = 20 1/s; PD Kp = 100 N m/rad, Kd = 20 N m s/rad). Scan step {:.1f} kg up to {:.0f} kg, "
+      "tolerance {:.0f} g.",
+      kept_text(r.ptp_file, ControllerType::smc), kept_text(r.ptp_file, ControllerType::pd),
+      dlcc_options(DlccCriterion::ptp, false).step_kg, dlcc_options(DlccCriterion::ptp, false).max_kg,
+      1000.0 * dlcc_options(DlccCriterion::ptp, false).tolerance_kg));
+  Table t;
+  t.header = {"controller", "PTP DLCC (kg)", "PTP binding", "tracking DLCC, from path start (kg)",
+              "tracking binding", "tracking DLCC, whole run (kg)", "paper (kg)"};
+  Table n;
+  n.header = {"controller", "case", "runs", "non-monotonic", "passes above a failure (kg)"};
+  const ControllerType all[5] = {ControllerType::smc, ControllerType::bl_smc, ControllerType::ismc, ControllerType::ctc,
+                                 ControllerType::pd};
+  for (const ControllerType c : all) {
+    const std::string k = to_string(c);
+    const DlccOutcome& p = r.dlcc.at("ptp/" + k);
+    const DlccOutcome& s = r.dlcc.at("track_path_start/" + k);
+    const DlccOutcome& w = r.dlcc.at("track_whole/" + k);
+    t.rows.push_back({Cell::str(controller_name(c)), kg_cell(p), Cell::str(binding_text(p)), kg_cell(s),
+                      Cell::str(binding_text(s)), kg_cell(w),
+                      Cell::str(c == ControllerType::ismc ? "920 (PTP), 700 (tracking)" : "not given")});
+    for (const auto& [name, o] : {std::pair<const char*, const DlccOutcome*>{"PTP", &p}, {"tracking, path start", &s},
+                                  {"tracking, whole run", &w}}) {
+      std::string above;
+      if (o->computed)
+        for (const double m : o->result.passes_above_failure_kg) {
+          if (!above.empty()) above += ' ';
+          above += fmt::format("{:.3f}", m);
+        }
+      n.rows.push_back({Cell::str(controller_name(c)), Cell::str(name),
+                        o->computed ? Cell::num(o->result.iterations, 0) : Cell::str("not computed"),
+                        Cell::str(o->computed ? (o->result.non_monotonic ? "yes" : "no") : "not computed"),
+                        Cell::str(above.empty() ? "none" : above)});
+    }
+  }
+  ctx.table("DLCC of each controller: PTP with delta = 0.02 m at t = 7 s, tracking with a 10 mm path bound and the "
+            "eq. (4.1) torque bounds",
+            t, "data/table_dlcc_controllers.csv");
+  ctx.table("The searches: closed-loop runs and whether a payload above a failure passed again", n,
+            "data/table_dlcc_searches.csv");
+  std::string files;
+  for (const auto& [key, o] : r.dlcc) {
+    if (key.rfind("ptp/", 0) != 0 && key.rfind("track_path_start/", 0) != 0) (void)trials_csv(ctx, key, o);
+    std::string name = key;
+    for (char& ch : name)
+      if (ch == '/') ch = '_';
+    if (!files.empty()) files += ", ";
+    files += "`data/dlcc_";
+    files += name;
+    files += ".csv`";
+  }
+  doc.paragraph("Every payload each search tried (mass, pass, the metrics, the failing constraint): " + files + ".");
+}
+
+}  // namespace ismc::reproduce

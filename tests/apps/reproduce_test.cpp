@@ -1,0 +1,502 @@
+// `ismc reproduce` as a user runs it (the built program, ISMC_BINARY): the report, every figure and data file
+// it names, the tables against their CSVs, the paper's numbers, the embedded figures, Table 3 against an
+// independent `ismc simulate` run, and the failure modes (no gnuplot, a foreign folder, an interrupt), plus
+// the building blocks of io/report.hpp (base64 against RFC 4648, tables, the staged output folder).
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "ismc/io/errors.hpp"
+#include "ismc/io/report.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+struct Proc {
+  int code = -1;       // exit status, or -1 if killed by a signal
+  int signal = 0;      // the signal that ended it
+  std::string out, err;
+};
+
+/// Runs the ismc program with args; extra_env entries ("NAME=value") replace the environment's, and
+/// unset names are removed. If interrupt_after_s > 0 the child gets SIGINT after that many seconds.
+Proc run_ismc(const std::vector<std::string>& args, const fs::path& scratch,
+              const std::vector<std::string>& extra_env = {}, const std::vector<std::string>& unset = {},
+              double interrupt_after_s = 0.0) {
+  const fs::path out = scratch / "stdout.txt", err = scratch / "stderr.txt";
+  std::vector<std::string> argv_s = {ISMC_BINARY};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<std::string> env_s;
+  for (char** e = environ; *e != nullptr; ++e) {
+    const std::string kv(*e);
+    const std::string name = kv.substr(0, kv.find('='));
+    bool drop = false;
+    for (const std::string& u : unset) drop = drop || u == name;
+    for (const std::string& x : extra_env) drop = drop || x.substr(0, x.find('=')) == name;
+    if (!drop) env_s.push_back(kv);
+  }
+  env_s.insert(env_s.end(), extra_env.begin(), extra_env.end());
+  std::vector<char*> argv, envp;
+  for (std::string& s : argv_s) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  for (std::string& s : env_s) envp.push_back(s.data());
+  envp.push_back(nullptr);
+  const std::string out_path = out.string(), err_path = err.string();
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    if (!std::freopen(out_path.c_str(), "w", stdout) || !std::freopen(err_path.c_str(), "w", stderr)) ::_exit(120);
+    ::execve(argv[0], argv.data(), envp.data());
+    ::_exit(127);
+  }
+  if (interrupt_after_s > 0) {
+    ::usleep(static_cast<useconds_t>(interrupt_after_s * 1e6));
+    ::kill(pid, SIGINT);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  Proc p;
+  if (WIFEXITED(status)) p.code = WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) p.signal = WTERMSIG(status);
+  p.out = slurp(out);
+  p.err = slurp(err);
+  return p;
+}
+
+/// Folders beside `target` whose names start with target's name and ".tmp-" or ".old-".
+std::vector<fs::path> leftovers(const fs::path& target) {
+  std::vector<fs::path> v;
+  const std::string stem = target.filename().string();
+  for (const auto& e : fs::directory_iterator(target.parent_path())) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind(stem + ".tmp-", 0) == 0 || n.rfind(stem + ".old-", 0) == 0) v.push_back(e.path());
+  }
+  return v;
+}
+
+// ---- Markdown tables and their CSVs ------------------------------------------------------------------------
+
+std::vector<std::string> split_md_row(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string cur;
+  for (std::size_t i = 1; i < line.size(); ++i) {  // skip the leading '|'
+    if (line[i] == '\\' && i + 1 < line.size() && line[i + 1] == '|') {
+      cur += '|';
+      ++i;
+    } else if (line[i] == '|') {
+      const std::size_t a = cur.find_first_not_of(' '), b = cur.find_last_not_of(' ');
+      cells.push_back(a == std::string::npos ? std::string() : cur.substr(a, b - a + 1));
+      cur.clear();
+    } else {
+      cur += line[i];
+    }
+  }
+  return cells;
+}
+
+std::vector<std::vector<std::string>> parse_csv(const std::string& text) {
+  std::vector<std::vector<std::string>> rows(1);
+  std::string cell;
+  bool quoted = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') {
+        cell += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        cell += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      rows.back().push_back(cell);
+      cell.clear();
+    } else if (c == '\n') {
+      rows.back().push_back(cell);
+      cell.clear();
+      rows.emplace_back();
+    } else {
+      cell += c;
+    }
+  }
+  if (!cell.empty() || !rows.back().empty()) rows.back().push_back(cell);
+  if (rows.back().empty()) rows.pop_back();
+  return rows;
+}
+
+/// The whole text as a finite number, if it is one.
+bool as_number(const std::string& s, double& v) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  v = std::strtod(s.c_str(), &end);
+  return end == s.c_str() + s.size() && std::isfinite(v);
+}
+
+/// Half a unit of the last digit the text shows ("0.0054" -> 5e-5, "4.40e-04" -> 5e-7, "12" -> 0.5).
+double printed_resolution(const std::string& s) {
+  const std::size_t e = s.find_first_of("eE");
+  const std::string mant = s.substr(0, e);
+  const std::size_t dot = mant.find('.');
+  const int decimals = dot == std::string::npos ? 0 : static_cast<int>(mant.size() - dot - 1);
+  const int exponent = e == std::string::npos ? 0 : std::atoi(s.c_str() + e + 1);
+  return 0.5 * std::pow(10.0, exponent - decimals);
+}
+
+struct MdTable {
+  std::string caption, csv;
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+};
+
+std::vector<MdTable> md_tables(const std::string& md) {
+  std::vector<MdTable> out;
+  std::istringstream in(md);
+  std::string line, caption;
+  MdTable cur;
+  bool in_table = false;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line[0] == '|') {
+      if (!in_table) {
+        cur = MdTable{};
+        cur.caption = caption;
+        cur.header = split_md_row(line);
+        in_table = true;
+      } else if (line.rfind("|---", 0) != 0) {
+        cur.rows.push_back(split_md_row(line));
+      }
+      continue;
+    }
+    if (in_table && line.rfind("Table data: `", 0) == 0) {
+      cur.csv = line.substr(13, line.find('`', 13) - 13);
+      out.push_back(cur);
+      in_table = false;
+    } else if (!line.empty() && in_table) {
+      in_table = false;
+      out.push_back(cur);  // a table without its data line: caught by the test
+    }
+    if (line.rfind("**", 0) == 0) caption = line;
+  }
+  return out;
+}
+
+// ---- one run, checked in several ways (one test: the run takes tens of seconds) ------------------------------
+
+fs::path dir_, base_;
+std::string md_;
+Proc run_;
+
+void WritesTheReportAndNoStagingFolder() {
+  EXPECT_GT(fs::file_size(dir_ / "report.md"), 2000u);
+  EXPECT_GT(fs::file_size(dir_ / "report.html"), 2000u);
+  EXPECT_TRUE(fs::exists(dir_ / ismc::report::kReportMark));
+  EXPECT_TRUE(leftovers(dir_).empty());
+  EXPECT_FALSE(fs::exists(dir_ / ".scratch"));
+  EXPECT_NE(run_.out.find("report.md"), std::string::npos) << run_.out;
+}
+
+void EveryFigureAndDataFileNamedExistsAndIsNotEmpty() {
+  const std::regex fig(R"(!\[[^\]]*\]\((figures/[^)]+\.png)\))");
+  const std::regex data(R"(data: `(data/[^`<>]+\.csv)`)", std::regex::icase);
+  std::set<std::string> figures, csvs;
+  for (auto it = std::sregex_iterator(md_.begin(), md_.end(), fig); it != std::sregex_iterator(); ++it)
+    figures.insert((*it)[1]);
+  for (auto it = std::sregex_iterator(md_.begin(), md_.end(), data); it != std::sregex_iterator(); ++it)
+    csvs.insert((*it)[1]);
+  EXPECT_GE(figures.size(), 12u);
+  EXPECT_GE(csvs.size(), 12u);
+  for (const std::string& f : figures) {
+    ASSERT_TRUE(fs::is_regular_file(dir_ / f)) << f;
+    const std::string bytes = slurp(dir_ / f);
+    EXPECT_GE(bytes.size(), 3000u) << f;
+    EXPECT_EQ(bytes.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8)) << f;
+  }
+  for (const std::string& c : csvs) {
+    ASSERT_TRUE(fs::is_regular_file(dir_ / c)) << c;
+    EXPECT_GT(fs::file_size(dir_ / c), 0u) << c;
+  }
+  // Every file the run wrote is non-empty, every PNG is named in the report.
+  int pngs = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir_)) {
+    if (!e.is_regular_file()) continue;
+    EXPECT_GT(e.file_size(), 0u) << e.path();
+    if (e.path().extension() == ".png") {
+      ++pngs;
+      EXPECT_TRUE(figures.count(fs::relative(e.path(), dir_).string())) << e.path();
+    }
+  }
+  EXPECT_EQ(pngs, static_cast<int>(figures.size()));
+}
+
+void TablesCarryTheNumbersOfTheirCsvFiles() {
+  const std::vector<MdTable> tables = md_tables(md_);
+  ASSERT_GE(tables.size(), 6u);
+  int numbers = 0;
+  for (const MdTable& t : tables) {
+    ASSERT_FALSE(t.csv.empty()) << "table without data file: " << t.caption;
+    const std::vector<std::vector<std::string>> csv = parse_csv(slurp(dir_ / t.csv));
+    ASSERT_EQ(csv.size(), t.rows.size() + 1) << t.csv;
+    EXPECT_EQ(csv[0], t.header) << t.csv;
+    for (std::size_t i = 0; i < t.rows.size(); ++i) {
+      ASSERT_EQ(t.rows[i].size(), csv[i + 1].size()) << t.csv << " row " << i;
+      for (std::size_t j = 0; j < t.rows[i].size(); ++j) {
+        const std::string& shown = t.rows[i][j];
+        const std::string& exact = csv[i + 1][j];
+        double a = 0, b = 0;
+        if (as_number(shown, a)) {
+          ASSERT_TRUE(as_number(exact, b)) << t.csv << ": '" << exact << "' is shown as the number " << shown;
+          EXPECT_LE(std::abs(a - b), printed_resolution(shown) * (1 + 1e-9) + 1e-12 * std::abs(b))
+              << t.csv << " row " << i << " column " << j << ": shown " << shown << ", CSV " << exact;
+          ++numbers;
+        } else {
+          EXPECT_EQ(shown, exact) << t.csv << " row " << i << " column " << j;
+        }
+      }
+    }
+  }
+  EXPECT_GT(numbers, 50);
+}
+
+void ThePapersNumbersStandBesideOurs() {
+  for (const char* v : {"127.1296", "51.5406", "0.0054", "6.8886", "3.3870", "0.0023", "0.920", "0.700"})
+    EXPECT_NE(md_.find(v), std::string::npos) << v;
+  // Table 3 as a table: the paper's column next to ours.
+  const std::vector<MdTable> tables = md_tables(md_);
+  const MdTable* t3 = nullptr;
+  for (const MdTable& t : tables)
+    if (t.csv == "data/table3_two_link.csv") t3 = &t;
+  ASSERT_NE(t3, nullptr);
+  ASSERT_EQ(t3->rows.size(), 2u);
+  EXPECT_EQ(t3->rows[0][0], "SMC");
+  EXPECT_EQ(t3->rows[0][2], "127.1296");
+  EXPECT_EQ(t3->rows[1][4], "3.3870");
+  EXPECT_NE(md_.find("Run time:"), std::string::npos);
+}
+
+void Table3IsWhatIsmcSimulateGives() {
+  // The same scenarios through `ismc simulate`: the report must carry that program's peak torques and error.
+  const fs::path tmp = base_ / "sim";
+  fs::create_directories(tmp);
+  const std::vector<MdTable> tables = md_tables(md_);
+  const MdTable* t3 = nullptr;
+  for (const MdTable& t : tables)
+    if (t.csv == "data/table3_two_link.csv") t3 = &t;
+  ASSERT_NE(t3, nullptr);
+  const std::vector<std::vector<std::string>> csv = parse_csv(slurp(dir_ / t3->csv));
+  const char* files[2] = {"two_link_table3_smc.yaml", "two_link_table3_ismc.yaml"};
+  for (int k = 0; k < 2; ++k) {
+    const fs::path out = tmp / std::to_string(k);
+    const Proc p = run_ismc({"simulate", (fs::path(ISMC_SOURCE_DIR) / "examples" / files[k]).string(), "--out",
+                             out.string()},
+                            tmp);
+    ASSERT_EQ(p.code, 0) << p.err;
+    const nlohmann::json s = nlohmann::json::parse(slurp(out / "summary.json"));
+    EXPECT_DOUBLE_EQ(std::stod(csv[static_cast<std::size_t>(k + 1)][1]), s.at("max_abs_torque")[0].get<double>());
+    EXPECT_DOUBLE_EQ(std::stod(csv[static_cast<std::size_t>(k + 1)][3]), s.at("max_abs_torque")[1].get<double>());
+    EXPECT_DOUBLE_EQ(std::stod(csv[static_cast<std::size_t>(k + 1)][5]), s.at("max_ee_error").get<double>());
+  }
+}
+
+/// Standard base64 decoding, written here independently of the encoder under test.
+std::string decode_base64(const std::string& in) {
+  std::string out;
+  int val = 0, bits = -8;
+  for (const char c : in) {
+    int d = -1;
+    if (c >= 'A' && c <= 'Z') d = c - 'A';
+    else if (c >= 'a' && c <= 'z') d = c - 'a' + 26;
+    else if (c >= '0' && c <= '9') d = c - '0' + 52;
+    else if (c == '+') d = 62;
+    else if (c == '/') d = 63;
+    else break;
+    val = (val << 6) + d;
+    bits += 6;
+    if (bits >= 0) {
+      out.push_back(static_cast<char>((val >> bits) & 0xFF));
+      bits -= 8;
+    }
+  }
+  return out;
+}
+
+void HtmlEmbedsEveryFigure() {
+  const std::string html = slurp(dir_ / "report.html");
+  const std::regex fig(R"(!\[[^\]]*\]\((figures/[^)]+\.png)\))");
+  std::vector<std::string> figures;
+  for (auto it = std::sregex_iterator(md_.begin(), md_.end(), fig); it != std::sregex_iterator(); ++it)
+    figures.push_back((*it)[1]);
+  const std::string key = "data:image/png;base64,";
+  std::size_t pos = 0;
+  std::size_t k = 0;
+  while ((pos = html.find(key, pos)) != std::string::npos) {
+    pos += key.size();
+    const std::size_t end = html.find('"', pos);
+    ASSERT_LT(k, figures.size());
+    EXPECT_EQ(decode_base64(html.substr(pos, end - pos)), slurp(dir_ / figures[k])) << figures[k];
+    ++k;
+  }
+  EXPECT_EQ(k, figures.size());
+  EXPECT_EQ(html.find("<img src=\"figures/"), std::string::npos);  // nothing linked from outside the page
+}
+
+TEST(ReproduceReport, FullRunWritesAConsistentReport) {
+  base_ = fs::temp_directory_path() / ("ismc_reproduce_" + std::to_string(::getpid()));
+  fs::remove_all(base_);
+  fs::create_directories(base_);
+  dir_ = base_ / "rep";
+  run_ = run_ismc({"reproduce", "--out", dir_.string()}, base_);
+  ASSERT_EQ(run_.code, 0) << run_.err;
+  md_ = slurp(dir_ / "report.md");
+  {
+    SCOPED_TRACE("WritesTheReportAndNoStagingFolder");
+    WritesTheReportAndNoStagingFolder();
+  }
+  {
+    SCOPED_TRACE("EveryFigureAndDataFileNamedExistsAndIsNotEmpty");
+    EveryFigureAndDataFileNamedExistsAndIsNotEmpty();
+  }
+  {
+    SCOPED_TRACE("TablesCarryTheNumbersOfTheirCsvFiles");
+    TablesCarryTheNumbersOfTheirCsvFiles();
+  }
+  {
+    SCOPED_TRACE("ThePapersNumbersStandBesideOurs");
+    ThePapersNumbersStandBesideOurs();
+  }
+  {
+    SCOPED_TRACE("Table3IsWhatIsmcSimulateGives");
+    Table3IsWhatIsmcSimulateGives();
+  }
+  {
+    SCOPED_TRACE("HtmlEmbedsEveryFigure");
+    HtmlEmbedsEveryFigure();
+  }
+  fs::remove_all(base_);
+}
+
+// ---- failure modes ------------------------------------------------------------------------------------------
+
+class ReproduceFailure : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() / ("ismc_reproduce_fail_" + std::to_string(::getpid()) + "_" + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(ReproduceFailure, MissingGnuplotIsExit6NamingIt) {
+  const fs::path empty = dir_ / "empty_bin";
+  fs::create_directories(empty);
+  const fs::path out = dir_ / "rep";
+  const Proc p = run_ismc({"reproduce", "--out", out.string()}, dir_, {"PATH=" + empty.string()}, {"ISMC_GNUPLOT"});
+  EXPECT_EQ(p.code, static_cast<int>(ismc::ErrorKind::output)) << p.err;
+  EXPECT_NE(p.err.find("gnuplot"), std::string::npos) << p.err;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_TRUE(leftovers(out).empty());
+}
+
+TEST_F(ReproduceFailure, AFolderItDidNotWriteIsNotReplaced) {
+  const fs::path out = dir_ / "mine";
+  fs::create_directories(out);
+  { std::ofstream(out / "keep.txt") << "precious\n"; }
+  const Proc p = run_ismc({"reproduce", "--out", out.string()}, dir_);
+  EXPECT_EQ(p.code, static_cast<int>(ismc::ErrorKind::output)) << p.err;
+  EXPECT_EQ(slurp(out / "keep.txt"), "precious\n");
+  EXPECT_TRUE(leftovers(out).empty());
+}
+
+TEST_F(ReproduceFailure, AnInterruptedRunLeavesNoReport) {
+  const fs::path out = dir_ / "rep";
+  const Proc p = run_ismc({"reproduce", "--out", out.string()}, dir_, {}, {}, 3.0);
+  EXPECT_EQ(p.signal, SIGINT) << "exit " << p.code << ": " << p.err;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_TRUE(leftovers(out).empty());
+}
+
+// ---- building blocks ----------------------------------------------------------------------------------------
+
+TEST(ReportBase64, Rfc4648TestVectors) {
+  using ismc::report::base64_encode;
+  EXPECT_EQ(base64_encode(""), "");
+  EXPECT_EQ(base64_encode("f"), "Zg==");
+  EXPECT_EQ(base64_encode("fo"), "Zm8=");
+  EXPECT_EQ(base64_encode("foo"), "Zm9v");
+  EXPECT_EQ(base64_encode("foob"), "Zm9vYg==");
+  EXPECT_EQ(base64_encode("fooba"), "Zm9vYmE=");
+  EXPECT_EQ(base64_encode("foobar"), "Zm9vYmFy");
+  const std::string all = [] {
+    std::string s;
+    for (int i = 0; i < 256; ++i) s.push_back(static_cast<char>(i));
+    return s;
+  }();
+  EXPECT_EQ(decode_base64(base64_encode(all)), all);
+}
+
+TEST(ReportTable, MarkdownShowsRoundedNumbersAndCsvKeepsThemExactly) {
+  using ismc::report::Cell;
+  ismc::report::Table t;
+  t.header = {"name", "value"};
+  t.rows.push_back({Cell::str("a|b"), Cell::num(0.1 + 0.2, 4)});
+  t.rows.push_back({Cell::str("with, comma"), Cell::num(2.5e-5, 4)});
+  EXPECT_EQ(t.markdown(), "| name | value |\n|---|---:|\n| a\\|b | 0.3000 |\n| with, comma | 2.50e-05 |\n");
+  EXPECT_EQ(t.csv(), "name,value\na|b,0.30000000000000004\n\"with, comma\",2.5e-05\n");
+}
+
+TEST(ReportStagedDirectory, ReplacesOnlyItsOwnReportsAndCleansUp) {
+  const fs::path base = fs::temp_directory_path() / ("ismc_staged_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  fs::create_directories(base);
+  const fs::path target = base / "out";
+  {
+    ismc::report::StagedDirectory s(target);  // never committed: nothing stays
+    std::ofstream(s.path() / "x.txt") << "x";
+  }
+  EXPECT_FALSE(fs::exists(target));
+  EXPECT_TRUE(leftovers(target).empty());
+  {
+    ismc::report::StagedDirectory s(target);
+    std::ofstream(s.path() / "first.txt") << "1";
+    s.commit();
+  }
+  EXPECT_TRUE(fs::exists(target / "first.txt"));
+  {
+    ismc::report::StagedDirectory s(target);  // an earlier report: replaced
+    std::ofstream(s.path() / "second.txt") << "2";
+    s.commit();
+  }
+  EXPECT_FALSE(fs::exists(target / "first.txt"));
+  EXPECT_TRUE(fs::exists(target / "second.txt"));
+  EXPECT_TRUE(leftovers(target).empty());
+  fs::remove(target / ismc::report::kReportMark);  // now a folder of someone else's
+  EXPECT_THROW(ismc::report::StagedDirectory{target}, ismc::InputError);
+  EXPECT_TRUE(fs::exists(target / "second.txt"));
+  fs::remove_all(base);
+}
+
+}  // namespace
