@@ -11,5 +11,6 @@ void register_simulate(CLI::App& app);
 void register_compare(CLI::App& app);
 void register_dlcc(CLI::App& app);
 void register_reproduce(CLI::App& app);
+void register_pil(CLI::App& app);
 
 }  // namespace ismc::app

@@ -74,7 +74,10 @@ template <JointController C> class Firmware {
   }
 
   [[noreturn]] void run() noexcept {
-    for (;;) poll();
+    for (;;) {
+      poll();
+      hal::idle(last_tick_);
+    }
   }
 
   /// Configures and starts a run as the start command does (also used by the self-test). False (and
@@ -405,6 +408,7 @@ template <JointController C> class Firmware {
         r.duty[i] = duty_(i);
         r.tau[i] = out_.tau(i);
         r.qd[i] = in_.qd(i);
+        r.s[i] = out_.s(i);
       }
       r.cost_sensor = cost_.sensor;
       r.cost_control = cost_.control;

@@ -88,6 +88,14 @@ bool selftest_requested() noexcept;
 /// Ends the program with an exit code (mps2: semihosting exit, QEMU returns it; LPC1768: system reset).
 [[noreturn]] void exit(int code) noexcept;
 
+// --- idle -------------------------------------------------------------------------------------------------
+/// Called by the main loop after each pass: sleeps until the next interrupt (WFI) unless a received byte is
+/// waiting or tick_count() differs from ticks_seen, with interrupts masked around that check so that an
+/// interrupt bringing work cannot slip in between the check and the sleep. mps2: a periodic wake-up (50 ms)
+/// bounds the sleep, so the watchdog is fed and the link timeout checked; under QEMU this is what lets the
+/// emulator serve its serial socket promptly instead of running the polling loop (docs/pil.md). LPC1768:
+/// returns at once (the main loop keeps polling).
+void idle(std::uint32_t ticks_seen) noexcept;
 /// Interrupts off/on around short critical sections.
 void irq_disable() noexcept;
 void irq_enable() noexcept;

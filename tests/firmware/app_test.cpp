@@ -76,6 +76,7 @@ void watchdog_feed() noexcept {}
 void debug_write(const char*) noexcept {}
 bool selftest_requested() noexcept { return false; }
 [[noreturn]] void exit(int) noexcept { std::abort(); }
+void idle(std::uint32_t) noexcept {}
 void irq_disable() noexcept {}
 void irq_enable() noexcept {}
 }  // namespace ismc::hal

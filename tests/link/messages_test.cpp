@@ -34,7 +34,7 @@ template <typename T, std::size_t K> void expect_same(const T (&a)[K], const T (
 }
 
 TEST(Messages, SizesFitOneFrame) {
-  static_assert(PilSample::kSize == 84 && PilDuties::kSize == 96 && Telemetry::kSize == 156);
+  static_assert(PilSample::kSize == 84 && PilDuties::kSize == 120 && Telemetry::kSize == 156);
   static_assert(Counters::kSize == 96 && SetParam::kSize == 41 && HelloReply::kSize == 24);
   static_assert(Telemetry::kSize <= kMaxPayload);
 }
@@ -66,6 +66,7 @@ TEST(Messages, PilDutiesRoundTrip) {
     m.duty[i] = -1.0f + 0.4f * static_cast<float>(i);
     m.tau[i] = 30.0f * static_cast<float>(i) - 70.0f;
     m.qd[i] = 1e-3f * static_cast<float>(i);
+    m.s[i] = -0.25f * static_cast<float>(i) + 0.125f;
   }
   m.cost_sensor = 1234;
   m.cost_control = 45678;
@@ -77,6 +78,7 @@ TEST(Messages, PilDutiesRoundTrip) {
   expect_same(r.duty, m.duty);
   expect_same(r.tau, m.tau);
   expect_same(r.qd, m.qd);
+  expect_same(r.s, m.s);
   EXPECT_EQ(r.cost(), 1234u + 45678u + 999u);
   EXPECT_EQ(r.sample, 0xDEADBEEFu);
 }

@@ -21,6 +21,7 @@
 #include "board/common/runtime.hpp"
 #include "board/lpc1768/registers.hpp"
 #include "hal/hal.hpp"
+#include "ismc/core/fast_math.hpp"
 
 namespace ismc::board {
 namespace {
@@ -250,7 +251,8 @@ void pwm_write(const float duty[kJoints]) noexcept {
   std::uint32_t set = 0, clr = 0;
   for (int i = 0; i < kJoints; ++i) {
     float d = duty[i];
-    d = !std::isfinite(d) ? 0.0f : (d > 1.0f ? 1.0f : (d < -1.0f ? -1.0f : d));
+    bool clipped = false;
+    d = !math::is_finite(d) ? 0.0f : math::clip_unit(d, clipped);  // from the bits, no soft-float compares
     g_duty[i] = d;
     const float a = d < 0.0f ? -d : d;
     // Single edge (§24.6): high from the period start until the match; 0 stays low, > MR0 stays high.
@@ -315,6 +317,9 @@ bool selftest_requested() noexcept { return false; }
   pwm_off();
   board::system_reset();
 }
+
+// The real chip's main loop keeps polling: its UART needs no host-side servicing and power is not a concern.
+void idle(std::uint32_t) noexcept {}
 
 void irq_disable() noexcept { irq_off(); }
 void irq_enable() noexcept { irq_on(); }

@@ -20,6 +20,7 @@
 #include "board/common/ring_buffer.hpp"
 #include "board/common/runtime.hpp"
 #include "hal/hal.hpp"
+#include "ismc/core/fast_math.hpp"
 
 namespace ismc::board {
 namespace {
@@ -42,6 +43,17 @@ constexpr std::uintptr_t kTimerValue = kTimer0 + 0x04;
 constexpr std::uintptr_t kTimerReload = kTimer0 + 0x08;
 constexpr std::uintptr_t kTimerIntClear = kTimer0 + 0x0C;
 constexpr unsigned kTimer0Irq = 8;
+// CMSDK APB timer 1: the idle wake-up (hal::idle), IRQ 9.
+constexpr std::uintptr_t kTimer1 = 0x40001000;
+constexpr unsigned kTimer1Irq = 9;
+constexpr std::uint32_t kWakeHz = 20;  ///< 50 ms: below the watchdog's 250 ms, the link timeout's resolution
+// CMSDK APB dual timer, counter 1 (DDI 0479 §4.5): free-running at kPumpHz with its interrupt off. It exists for
+// the emulator: QEMU's CMSDK UART model holds one received byte and does not ask its back end for the next
+// when the guest reads it, so the next byte comes in only when QEMU's main loop runs again; with the CPU
+// asleep in WFI that is at the next timer deadline. These deadlines bound the wait for each byte to 50 us.
+// No interrupt is raised, so no instruction of a control step is spent on it.
+constexpr std::uintptr_t kDualTimer1 = 0x40002000;
+constexpr std::uint32_t kPumpHz = 20000;
 
 // CMSDK APB watchdog (DDI 0479 §4.4.3, Table 4-13).
 constexpr std::uintptr_t kWdog = 0x40008000;
@@ -99,13 +111,18 @@ void uart_kick_tx() noexcept {
 
 using namespace ismc::board;
 
-extern "C" void UART0RX_IRQHandler() noexcept {
+/// Moves every received byte into the ring buffer. The interrupt status is cleared before the data register
+/// is drained: a byte that arrives after the last read raises the interrupt again. (Clearing it after the
+/// drain loses that byte's interrupt, and with a one-byte receive buffer the UART then never receives again.)
+void uart_drain_rx() noexcept {
+  reg(kUartIntStatus) = 2u;
   while ((reg(kUartState) & 2u) != 0) {
     const auto b = static_cast<std::uint8_t>(reg(kUartData));
     if (!g_rx.push(b)) g_rx_overflows = g_rx_overflows + 1;
   }
-  reg(kUartIntStatus) = 2u;
 }
+
+extern "C" void UART0RX_IRQHandler() noexcept { uart_drain_rx(); }
 
 extern "C" void UART0TX_IRQHandler() noexcept {
   reg(kUartIntStatus) = 1u;
@@ -113,6 +130,8 @@ extern "C" void UART0TX_IRQHandler() noexcept {
 }
 
 extern "C" void SysTick_Handler() noexcept { g_systick_wraps = g_systick_wraps + 1; }
+
+extern "C" void TIMER1_IRQHandler() noexcept { reg(kTimer1 + 0x0C) = 1u; }
 
 extern "C" void TIMER0_IRQHandler() noexcept {
   reg(kTimerIntClear) = 1u;
@@ -145,6 +164,24 @@ void init() noexcept {
   nvic_enable(kUart0RxIrq, 0x40);
   nvic_enable(kUart0TxIrq, 0x40);
   g_selftest = cmdline_has("selftest");
+  // Timer 1: the idle wake-up (its registers at the offsets of timer 0's).
+  reg(kTimer1 + 0x00) = 0;
+  reg(kTimer1 + 0x08) = kCoreHz / kWakeHz - 1;
+  reg(kTimer1 + 0x04) = kCoreHz / kWakeHz - 1;
+  reg(kTimer1 + 0x0C) = 1u;
+  nvic_enable(kTimer1Irq, 0xC0);
+  reg(kTimer1 + 0x00) = 0x1u | 0x8u;
+  // Dual timer counter 1: Load, then Control = enable (bit 7) | periodic (bit 6) | 32-bit (bit 1), no
+  // interrupt enable (bit 5), prescale 1.
+  reg(kDualTimer1 + 0x00) = kCoreHz / kPumpHz - 1;
+  reg(kDualTimer1 + 0x08) = 0x80u | 0x40u | 0x02u;
+  irq_on();
+}
+
+void idle(std::uint32_t ticks_seen) noexcept {
+  irq_off();
+  // WFI wakes on a pending interrupt even while PRIMASK masks it; the handler runs after irq_on().
+  if (g_rx.size() == 0 && g_ticks == ticks_seen) __asm volatile("wfi" ::: "memory");
   irq_on();
 }
 
@@ -193,7 +230,8 @@ void adc_inject(const std::uint16_t counts[kJoints]) noexcept {
 void pwm_write(const float duty[kJoints]) noexcept {
   for (int i = 0; i < kJoints; ++i) {
     const float d = duty[i];
-    g_pwm[i] = !std::isfinite(d) ? 0.0f : (d > 1.0f ? 1.0f : (d < -1.0f ? -1.0f : d));
+    bool clipped = false;
+    g_pwm[i] = !math::is_finite(d) ? 0.0f : math::clip_unit(d, clipped);  // from the bits, no soft-float compares
   }
 }
 
@@ -206,6 +244,9 @@ void pwm_read(float duty[kJoints]) noexcept {
 }
 
 std::size_t uart_read(std::uint8_t* dst, std::size_t cap) noexcept {
+  irq_off();
+  ::uart_drain_rx();  // also here, so that no byte can wait for an interrupt that does not come
+  irq_on();
   std::size_t n = 0;
   while (n < cap && g_rx.pop(dst[n])) ++n;
   return n;

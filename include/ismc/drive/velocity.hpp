@@ -25,7 +25,10 @@ template <typename S, int N> class VelocityEstimator {
       return false;
     inv_period_ = S(1) / period_s;
     filtered_ = cutoff_hz > S(0);
-    a_ = filtered_ ? std::exp(-S(2) * S(3.14159265358979323846) * cutoff_hz * period_s) : S(0);
+    // In double, then rounded: the host and the target (different libm) get the same coefficient.
+    a_ = filtered_ ? static_cast<S>(std::exp(-2.0 * 3.14159265358979323846 * static_cast<double>(cutoff_hz) *
+                                             static_cast<double>(period_s)))
+                   : S(0);
     reset();
     return true;
   }

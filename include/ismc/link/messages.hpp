@@ -414,7 +414,7 @@ struct FaultReport {
 /// The answer to one PilSample: the duties applied (zero unless running) and the cost of the step.
 struct PilDuties {
   static constexpr MsgType kType = MsgType::pil_duties;
-  static constexpr std::size_t kSize = 8 + 3 * 4 * kJoints + 4 * 4;
+  static constexpr std::size_t kSize = 8 + 4 * 4 * kJoints + 4 * 4;
   std::uint16_t sample_seq = 0;  ///< sequence number of the PilSample answered
   std::uint8_t state = 0;        ///< SafetyState after this sample
   std::uint8_t fault = 0;        ///< latched Fault
@@ -422,6 +422,7 @@ struct PilDuties {
   float duty[kJoints] = {};      ///< in [-1, 1]
   float tau[kJoints] = {};       ///< controller torque before the duty conversion (N m)
   float qd[kJoints] = {};        ///< the firmware's speed estimate (rad/s)
+  float s[kJoints] = {};         ///< the controller's sliding variable (rad/s; 0 for laws without one)
   std::uint32_t cost_sensor = 0;   ///< counts to angles, speed estimate
   std::uint32_t cost_control = 0;  ///< controller update (dynamics and law)
   std::uint32_t cost_output = 0;   ///< torque to duty, safety gate, output stage
@@ -437,6 +438,7 @@ struct PilDuties {
     detail::write_array(w, duty);
     detail::write_array(w, tau);
     detail::write_array(w, qd);
+    detail::write_array(w, s);
     w.u32(cost_sensor);
     w.u32(cost_control);
     w.u32(cost_output);
@@ -452,6 +454,7 @@ struct PilDuties {
     detail::read_array(r, duty);
     detail::read_array(r, tau);
     detail::read_array(r, qd);
+    detail::read_array(r, s);
     cost_sensor = r.u32();
     cost_control = r.u32();
     cost_output = r.u32();

@@ -1,0 +1,411 @@
+// The host end of the firmware link (pil/pil.hpp): QEMU as a child process with its UART on a Unix socket,
+// or a serial device; frames out, frames in, timeouts.
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
+#include <sys/wait.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "ismc/io/errors.hpp"
+#include "ismc/pil/pil.hpp"
+
+namespace ismc {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+[[noreturn]] void fail_firmware(const std::string& what) { throw InputError(ErrorKind::firmware, what); }
+
+bool on_path(const std::string& name) {
+  if (name.find('/') != std::string::npos) return ::access(name.c_str(), X_OK) == 0;
+  const char* path = std::getenv("PATH");
+  std::stringstream ss(path != nullptr ? path : "/usr/bin:/bin");
+  std::string dir;
+  while (std::getline(ss, dir, ':'))
+    if (!dir.empty() && ::access((fs::path(dir) / name).c_str(), X_OK) == 0) return true;
+  return false;
+}
+
+/// -icount: exact instruction counts (shift=6: 64 ns of emulated time per instruction, SysTick 1.6 ticks per
+/// instruction); align=off, sleep=off: emulated time never waits for the wall clock (docs/pil.md).
+/// $ISMC_QEMU_ICOUNT overrides it.
+std::string icount_option() {
+  const char* env = std::getenv("ISMC_QEMU_ICOUNT");
+  return env != nullptr && *env != '\0' ? std::string(env) : std::string("shift=6,align=off,sleep=off");
+}
+
+/// QEMU's mps2-an385 running the image, its UART0 on a Unix socket in a private temporary folder.
+class QemuLink final : public PilLink {
+ public:
+  static std::unique_ptr<PilLink> start(const PilOptions& o) {
+    const std::string elf = o.elf.empty() ? default_firmware_image() : o.elf;
+    if (!fs::is_regular_file(elf))
+      fail_firmware(fmt::format("{}: no firmware image (build it with `make firmware`, or give --elf)", elf));
+    if (!on_path(o.qemu))
+      fail_firmware(fmt::format("{}: not found (Debian package qemu-system-arm; scripts/install-deps installs it)",
+                                o.qemu));
+    std::string tmpl = (fs::temp_directory_path() / "ismc-pil-XXXXXX").string();
+    if (::mkdtemp(tmpl.data()) == nullptr) fail_firmware(fmt::format("cannot create a folder for the emulator: {}", std::strerror(errno)));
+    const fs::path dir = tmpl;
+    const std::string sock = (dir / "uart0.sock").string();
+    const std::string log = (dir / "qemu.log").string();
+    const std::vector<std::string> args = {o.qemu,
+                                           "-M",
+                                           "mps2-an385",
+                                           "-nographic",
+                                           "-monitor",
+                                           "none",
+                                           "-semihosting-config",
+                                           "enable=on,target=native",
+                                           "-icount",
+                                           icount_option(),
+                                           "-chardev",
+                                           "socket,id=uart0,path=" + sock + ",server=on,wait=on",
+                                           "-serial",
+                                           "chardev:uart0",
+                                           "-kernel",
+                                           elf};
+    std::vector<std::string> argv_all = args;
+    // $ISMC_QEMU_ARGS: extra emulator arguments, split at spaces (e.g. "-d int -D /tmp/qemu-int.log").
+    if (const char* extra = std::getenv("ISMC_QEMU_ARGS"); extra != nullptr) {
+      std::stringstream ss(extra);
+      for (std::string w; ss >> w;) argv_all.push_back(w);
+    }
+    const pid_t pid = ::fork();
+    if (pid < 0) {
+      fs::remove_all(dir);
+      fail_firmware(fmt::format("cannot start {}: {}", o.qemu, std::strerror(errno)));
+    }
+    if (pid == 0) {
+      // Child: the emulator, its output into the log, no terminal input.
+      const int in = ::open("/dev/null", O_RDONLY);
+      const int out = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (in >= 0) ::dup2(in, 0);
+      if (out >= 0) {
+        ::dup2(out, 1);
+        ::dup2(out, 2);
+      }
+      ::setpgid(0, 0);  // a terminal's Ctrl-C reaches the host, which then stops the emulator itself
+      std::vector<char*> argv;
+      for (const std::string& a : argv_all) argv.push_back(const_cast<char*>(a.c_str()));
+      argv.push_back(nullptr);
+      ::execvp(argv[0], argv.data());
+      ::_exit(127);
+    }
+    // Parent: connect once QEMU listens (it waits for us before it starts the CPU).
+    const auto t0 = Clock::now();
+    int fd = -1;
+    while (fd < 0) {
+      int status = 0;
+      if (::waitpid(pid, &status, WNOHANG) == pid) {
+        const std::string text = slurp(log);
+        fs::remove_all(dir);
+        fail_firmware(fmt::format("{} exited before its UART connected (status {}): {}", o.qemu, status, text));
+      }
+      fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+      sockaddr_un addr{};
+      addr.sun_family = AF_UNIX;
+      std::snprintf(addr.sun_path, sizeof addr.sun_path, "%s", sock.c_str());
+      if (fd >= 0 && ::connect(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
+        ::close(fd);
+        fd = -1;
+      }
+      if (fd < 0) {
+        if (seconds_since(t0) > o.connect_timeout_s) {
+          ::kill(pid, SIGKILL);
+          ::waitpid(pid, nullptr, 0);
+          const std::string text = slurp(log);
+          fs::remove_all(dir);
+          fail_firmware(fmt::format("{}: its UART socket did not accept a connection within {} s: {}", o.qemu,
+                                    o.connect_timeout_s, text));
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      }
+    }
+    return std::unique_ptr<PilLink>(new QemuLink(fd, pid, dir, log, o));
+  }
+
+  ~QemuLink() override {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = -1;
+    ::kill(pid_, SIGTERM);
+    bool gone = false;
+    for (int i = 0; i < 200 && !gone; ++i) {
+      if (::waitpid(pid_, nullptr, WNOHANG) == pid_) gone = true;
+      else std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    if (!gone) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+
+  std::string log() const override { return slurp(log_); }
+
+ private:
+  QemuLink(int fd, pid_t pid, fs::path dir, std::string log, const PilOptions& o)
+      : PilLink(fd, fmt::format("QEMU mps2-an385 ({})", o.elf.empty() ? default_firmware_image() : o.elf),
+                o.exchange_timeout_s),
+        pid_(pid),
+        dir_(std::move(dir)),
+        log_(std::move(log)) {}
+
+  static std::string slurp(const std::string& p) {
+    std::ifstream in(p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::string s = ss.str();
+    while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
+    return s.empty() ? std::string("(no output)") : s;
+  }
+
+  pid_t pid_;
+  fs::path dir_;
+  std::string log_;
+};
+
+speed_t baud_constant(int baud) {
+  switch (baud) {
+    case 9600: return B9600;
+    case 19200: return B19200;
+    case 38400: return B38400;
+    case 57600: return B57600;
+    case 115200: return B115200;
+    case 230400: return B230400;
+    case 460800: return B460800;
+    case 921600: return B921600;
+    default: return B0;
+  }
+}
+
+/// A real board on a serial device, raw 8N1.
+class SerialLink final : public PilLink {
+ public:
+  static std::unique_ptr<PilLink> start(const PilOptions& o) {
+    const speed_t sp = baud_constant(o.baud);
+    if (sp == B0) throw InputError(ErrorKind::usage, fmt::format("--baud: {} is not a supported rate", o.baud));
+    const int fd = ::open(o.serial.c_str(), O_RDWR | O_NOCTTY | O_CLOEXEC);
+    if (fd < 0) fail_firmware(fmt::format("{}: cannot open: {}", o.serial, std::strerror(errno)));
+    termios t{};
+    if (::tcgetattr(fd, &t) != 0) {
+      const int err = errno;
+      ::close(fd);
+      fail_firmware(fmt::format("{}: not a serial device: {}", o.serial, std::strerror(err)));
+    }
+    ::cfmakeraw(&t);
+    t.c_cflag |= CLOCAL | CREAD;
+    t.c_cflag &= ~static_cast<tcflag_t>(CSTOPB | CRTSCTS);
+    t.c_cc[VMIN] = 0;
+    t.c_cc[VTIME] = 0;
+    ::cfsetispeed(&t, sp);
+    ::cfsetospeed(&t, sp);
+    if (::tcsetattr(fd, TCSANOW, &t) != 0) {
+      const int err = errno;
+      ::close(fd);
+      fail_firmware(fmt::format("{}: cannot configure {} 8N1: {}", o.serial, o.baud, std::strerror(err)));
+    }
+    ::tcflush(fd, TCIOFLUSH);
+    return std::unique_ptr<PilLink>(new SerialLink(fd, o));
+  }
+  ~SerialLink() override {
+    if (fd_ >= 0) ::close(fd_);
+  }
+
+ private:
+  SerialLink(int fd, const PilOptions& o) : PilLink(fd, o.serial, o.exchange_timeout_s) {}
+};
+
+}  // namespace
+
+std::string default_firmware_image() {
+  if (const char* env = std::getenv("ISMC_FIRMWARE_ELF"); env != nullptr && *env != '\0') return env;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) return "build/firmware/ismc-mps2.elf";
+  return (exe.parent_path().parent_path() / "firmware" / "ismc-mps2.elf").string();
+}
+
+PilLink::PilLink(int fd, std::string what, double exchange_timeout_s)
+    : fd_(fd), what_(std::move(what)), exchange_timeout_s_(exchange_timeout_s) {}
+
+PilLink::~PilLink() = default;
+
+std::unique_ptr<PilLink> PilLink::open(const PilOptions& o) {
+  ::signal(SIGPIPE, SIG_IGN);  // a dead emulator is a failed write, not the end of the host
+  switch (o.target) {
+    case PilTarget::qemu: return QemuLink::start(o);
+    case PilTarget::serial: return SerialLink::start(o);
+    case PilTarget::twin: break;
+  }
+  throw InputError(ErrorKind::usage, "the twin target runs on the host and has no link");
+}
+
+void PilLink::fail(const std::string& what) const {
+  const std::string lg = log();
+  fail_firmware(lg.empty() ? fmt::format("{}: {}", what_, what) : fmt::format("{}: {} (emulator: {})", what_, what, lg));
+}
+
+void PilLink::write_bytes(const std::uint8_t* data, std::size_t n) {
+  std::size_t done = 0;
+  const auto t0 = Clock::now();
+  while (done < n) {
+    const ssize_t w = ::write(fd_, data + done, n - done);
+    if (w > 0) {
+      done += static_cast<std::size_t>(w);
+      continue;
+    }
+    if (w < 0 && errno != EINTR && errno != EAGAIN) fail(fmt::format("write failed: {}", std::strerror(errno)));
+    if (seconds_since(t0) > exchange_timeout_s_) fail("write timed out");
+    pollfd p{fd_, POLLOUT, 0};
+    ::poll(&p, 1, 10);
+  }
+}
+
+void PilLink::dispatch(const link::FrameView& f) {
+  Pending p{f.type, 0, std::vector<std::uint8_t>(f.payload, f.payload + f.len)};
+  if (f.type == static_cast<std::uint8_t>(link::MsgType::fault_report)) {
+    link::FaultReport r;
+    if (link::decode_message(f, r)) faults_.push_back(r);
+    return;
+  }
+  if (f.type == static_cast<std::uint8_t>(link::MsgType::ack)) {
+    link::Ack a;
+    if (link::decode_message(f, a)) p.seq = a.command_seq;
+  } else if (f.type == static_cast<std::uint8_t>(link::MsgType::pil_duties)) {
+    link::PilDuties d;
+    if (link::decode_message(f, d)) p.seq = d.sample_seq;
+  }
+  inbox_.push_back(std::move(p));
+}
+
+bool PilLink::wait_frame(std::uint8_t type, int seq, double timeout_s, std::vector<std::uint8_t>& out) {
+  const auto t0 = Clock::now();
+  for (;;) {
+    for (std::size_t i = 0; i < inbox_.size(); ++i) {
+      if (inbox_[i].type == type && (seq < 0 || inbox_[i].seq == static_cast<std::uint16_t>(seq))) {
+        out = std::move(inbox_[i].payload);
+        inbox_.erase(inbox_.begin() + static_cast<std::ptrdiff_t>(i));
+        return true;
+      }
+    }
+    const double left = timeout_s - seconds_since(t0);
+    if (left <= 0) return false;
+    pollfd p{fd_, POLLIN, 0};
+    const int r = ::poll(&p, 1, static_cast<int>(left * 1000.0) + 1);
+    if (r < 0 && errno != EINTR) fail(fmt::format("poll failed: {}", std::strerror(errno)));
+    if (r <= 0) continue;
+    std::uint8_t buf[512];
+    const ssize_t n = ::read(fd_, buf, sizeof buf);
+    if (n == 0 || (p.revents & (POLLHUP | POLLERR)) != 0) {
+      if (n <= 0) fail("the link closed (the target stopped)");
+    }
+    if (n < 0) {
+      if (errno == EINTR || errno == EAGAIN) continue;
+      fail(fmt::format("read failed: {}", std::strerror(errno)));
+    }
+    for (ssize_t i = 0; i < n; ++i)
+      if (decoder_.push(buf[i])) dispatch(decoder_.frame());
+  }
+}
+
+void PilLink::drain(double timeout_s) {
+  std::vector<std::uint8_t> none;
+  wait_frame(0xFF, -1, timeout_s, none);  // no frame has type 0xFF: reads until the time is up
+  for (Pending& p : inbox_) {
+    if (p.type != static_cast<std::uint8_t>(link::MsgType::pil_duties)) continue;
+    link::PilDuties d;
+    const link::FrameView f{p.type, 0, static_cast<std::uint8_t>(p.payload.size()), p.payload.data()};
+    if (link::decode_message(f, d)) unclaimed_.push_back(d);
+  }
+  std::erase_if(inbox_, [](const Pending& p) { return p.type == static_cast<std::uint8_t>(link::MsgType::pil_duties); });
+}
+
+link::Ack PilLink::wait_ack(std::uint8_t type, std::uint16_t seq) {
+  std::vector<std::uint8_t> payload;
+  if (!wait_frame(static_cast<std::uint8_t>(link::MsgType::ack), seq, exchange_timeout_s_, payload))
+    fail(fmt::format("no answer to command 0x{:02x} (seq {}) within {} s", type, seq, exchange_timeout_s_));
+  link::Ack a;
+  const link::FrameView f{static_cast<std::uint8_t>(link::MsgType::ack), seq, static_cast<std::uint8_t>(payload.size()),
+                          payload.data()};
+  if (!link::decode_message(f, a)) fail("malformed ack");
+  return a;
+}
+
+link::HelloReply PilLink::hello() {
+  std::vector<std::uint8_t> payload;
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    send(link::Hello{});
+    if (wait_frame(static_cast<std::uint8_t>(link::MsgType::hello_reply), -1, exchange_timeout_s_, payload)) {
+      link::HelloReply h;
+      const link::FrameView f{static_cast<std::uint8_t>(link::MsgType::hello_reply), 0,
+                              static_cast<std::uint8_t>(payload.size()), payload.data()};
+      if (!link::decode_message(f, h)) fail("malformed hello_reply");
+      return h;
+    }
+  }
+  fail(fmt::format("no hello_reply in 3 tries of {} s", exchange_timeout_s_));
+}
+
+link::PilDuties PilLink::sample(const link::PilSample& s) {
+  const std::uint16_t seq = send(s);
+  std::vector<std::uint8_t> payload;
+  if (!wait_frame(static_cast<std::uint8_t>(link::MsgType::pil_duties), seq, exchange_timeout_s_, payload)) {
+    // Say what the firmware saw, if it still answers.
+    std::string seen;
+    send(link::GetCounters{});
+    std::vector<std::uint8_t> cp;
+    link::Counters c;
+    if (wait_frame(static_cast<std::uint8_t>(link::MsgType::counters), -1, 1.0, cp) &&
+        link::decode_message(link::FrameView{static_cast<std::uint8_t>(link::MsgType::counters), 0,
+                                             static_cast<std::uint8_t>(cp.size()), cp.data()},
+                             c))
+      seen = fmt::format("; the firmware counts {} frames, {} CRC errors, {} length errors, {} oversize, {} out of "
+                         "sequence, {} receive overflows, {} transmit overflows, {} samples",
+                         c.frames_ok, c.crc_errors, c.length_errors, c.oversize, c.seq_dropped, c.rx_overflow,
+                         c.tx_overflow, c.samples);
+    else
+      seen = "; the firmware does not answer get_counters either";
+    fail(fmt::format("no pil_duties for sample seq {} within {} s{}", seq, exchange_timeout_s_, seen));
+  }
+  link::PilDuties d;
+  const link::FrameView f{static_cast<std::uint8_t>(link::MsgType::pil_duties), seq,
+                          static_cast<std::uint8_t>(payload.size()), payload.data()};
+  if (!link::decode_message(f, d)) fail("malformed pil_duties");
+  return d;
+}
+
+link::Counters PilLink::counters() {
+  send(link::GetCounters{});
+  std::vector<std::uint8_t> payload;
+  if (!wait_frame(static_cast<std::uint8_t>(link::MsgType::counters), -1, exchange_timeout_s_, payload))
+    fail(fmt::format("no counters within {} s", exchange_timeout_s_));
+  link::Counters c;
+  const link::FrameView f{static_cast<std::uint8_t>(link::MsgType::counters), 0,
+                          static_cast<std::uint8_t>(payload.size()), payload.data()};
+  if (!link::decode_message(f, c)) fail("malformed counters");
+  return c;
+}
+
+}  // namespace ismc

@@ -1,0 +1,287 @@
+// Processor-in-the-loop (pil/pil.hpp): the 6R tracking scenario of Section 6.2.2 with ISMC, 3 s, the firmware
+// in QEMU's Cortex-M3 against the host twin of its sample pipeline (the same controller in float): joint
+// angles within 1e-3 rad and commanded torques within 1 % of their peak at every sample; the firmware's
+// counters and cost per step in the summary. Then the faults of the safety list over the emulated link:
+// corrupt frames, a silent host, an ADC reading out of range, a NaN gain; each ends with zero duty and the
+// matching fault code, and nothing else is acted upon.
+// Skipped only when qemu-system-arm is not installed; with it installed a missing image is a failure.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "ismc/io/errors.hpp"
+#include "ismc/io/scenario.hpp"
+#include "ismc/link/messages.hpp"
+#include "ismc/pil/pil.hpp"
+
+namespace ismc {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool have_qemu() { return std::system("command -v qemu-system-arm >/dev/null 2>&1") == 0; }
+
+fs::path find_image() {
+  std::vector<fs::path> dirs;
+  if (const char* d = std::getenv("ISMC_FIRMWARE_DIR")) dirs.emplace_back(d);
+  dirs.push_back(fs::path(ISMC_BINARY).parent_path().parent_path() / "firmware");
+  dirs.push_back(fs::path(ISMC_SOURCE_DIR) / "build" / "firmware");
+  for (const fs::path& d : dirs)
+    if (fs::exists(d / "ismc-mps2.elf")) return d / "ismc-mps2.elf";
+  return {};
+}
+
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+  std::size_t col(const std::string& name) const {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  }
+};
+
+Csv read_csv(const fs::path& p) {
+  Csv c;
+  std::ifstream in(p);
+  std::string line;
+  if (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) c.header.push_back(cell);
+  }
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) row.push_back(std::strtod(cell.c_str(), nullptr));
+    c.rows.push_back(std::move(row));
+  }
+  return c;
+}
+
+class Pil : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!have_qemu()) GTEST_SKIP() << "no qemu-system-arm";
+    elf_ = find_image();
+    ASSERT_FALSE(elf_.empty()) << "qemu-system-arm is installed but no ismc-mps2.elf was built (make firmware)";
+    dir_ = fs::temp_directory_path() / ("ismc_pil_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    if (!dir_.empty()) fs::remove_all(dir_);
+  }
+  PilOptions qemu_options() const {
+    PilOptions o;
+    o.target = PilTarget::qemu;
+    o.elf = elf_.string();
+    return o;
+  }
+  static Scenario track(double duration) {
+    return load_scenario(std::string(ISMC_SOURCE_DIR) + "/examples/iust6r_track.yaml",
+                         {"sim.duration=" + std::to_string(duration)});
+  }
+  fs::path elf_, dir_;
+};
+
+TEST_F(Pil, TrackingOnTheCortexM3MatchesTheHostTwinAtEverySample) {
+  const Scenario sc = track(3.0);
+  const PilResult fw = run_pil(sc, qemu_options(), (dir_ / "pil.csv").string());
+  PilOptions t;
+  t.target = PilTarget::twin;
+  const PilResult tw = run_pil(sc, t, (dir_ / "twin.csv").string());
+  ASSERT_EQ(fw.result.status, "ok") << fw.fault;
+  ASSERT_EQ(tw.result.status, "ok") << tw.fault;
+  const Csv a = read_csv(dir_ / "pil.csv"), b = read_csv(dir_ / "twin.csv");
+  ASSERT_EQ(a.rows.size(), 3001u);
+  ASSERT_EQ(b.rows.size(), a.rows.size());
+  for (int i = 1; i <= 6; ++i) {
+    const std::size_t cq = a.col("q" + std::to_string(i)), cu = a.col("ucmd" + std::to_string(i));
+    double peak = 0;
+    for (const auto& r : b.rows) peak = std::max(peak, std::abs(r[cu]));
+    double dq = 0, du = 0;
+    for (std::size_t k = 0; k < a.rows.size(); ++k) {
+      dq = std::max(dq, std::abs(a.rows[k][cq] - b.rows[k][cq]));
+      du = std::max(du, std::abs(a.rows[k][cu] - b.rows[k][cu]));
+    }
+    EXPECT_LE(dq, 1e-3) << "joint " << i;
+    EXPECT_LE(du, 0.01 * peak) << "joint " << i << ", peak " << peak;
+  }
+  // The firmware's side: every frame arrived, nothing dropped, no fault, a cost for every step.
+  const nlohmann::json s = pil_summary_json(sc, fw);
+  const nlohmann::json& f = s.at("firmware");
+  EXPECT_EQ(f.at("board"), "mps2-an385");
+  EXPECT_EQ(f.at("cost_unit"), "instructions");
+  EXPECT_EQ(f.at("frames_dropped").get<long>(), 0);
+  EXPECT_EQ(f.at("fault_count").get<long>(), 0);
+  EXPECT_EQ(f.at("samples").get<long>(), 3001);
+  EXPECT_GE(f.at("frames_received").get<long>(), 3001);
+  const double mean = f.at("instructions_per_step").at("mean").get<double>();
+  const long max = f.at("instructions_per_step").at("max").get<long>();
+  EXPECT_GT(mean, 1000.0);
+  EXPECT_GE(static_cast<double>(max), mean);
+}
+
+/// A started PIL session with the scenario's configuration, for the fault tests.
+struct Session {
+  std::unique_ptr<PilLink> link;
+  link::PilSample sample;  // a valid sample near the middle of every joint's range
+
+  explicit Session(const PilOptions& o, std::uint16_t link_timeout_ms) {
+    link = PilLink::open(o);
+    (void)link->hello();
+    EXPECT_EQ(link->command(link::Rearm{}).result, link::Result::ok);
+    link::Start s;
+    s.mode = link::RunMode::pil;
+    s.rate_hz = 1000;
+    s.link_timeout_ms = link_timeout_ms;
+    EXPECT_EQ(link->command(s).result, link::Result::ok);
+    for (int i = 0; i < 6; ++i) {
+      sample.counts[i] = 2048;
+      sample.q_des[i] = 0.01f;
+    }
+  }
+  /// Runs two good samples; returns the last answer (running, non-zero duty).
+  link::PilDuties warm_up() {
+    (void)link->sample(sample);
+    return link->sample(sample);
+  }
+};
+
+bool all_zero(const float (&d)[link::kJoints]) {
+  for (float v : d)
+    if (v != 0.0f) return false;
+  return true;
+}
+
+TEST_F(Pil, CorruptAndOutOfOrderFramesAreCountedAndNeverActedUpon) {
+  // Under QEMU -icount sleep=off emulated time runs 2 to 5 times faster than the wall clock while the firmware
+  // waits (docs/pil.md): 3000 emulated ms leave the first part of the test about a second of real time.
+  Session s(qemu_options(), 3000);
+  const link::PilDuties good = s.warm_up();
+  ASSERT_EQ(good.state, static_cast<std::uint8_t>(link::SafetyState::running));
+  ASSERT_FALSE(all_zero(good.duty));
+  // A sample frame with one payload byte flipped (its CRC no longer matches), and a repeated sequence number.
+  std::uint8_t wire[link::kMaxWireFrame];
+  link::PilSample bad = s.sample;
+  bad.counts[0] = 100;  // would be a large error if it were acted upon
+  std::size_t n = link::encode_message(bad, s.link->next_seq(), wire, sizeof wire);
+  wire[n / 2] ^= 0x40;
+  if (wire[n / 2] == 0) wire[n / 2] = 0x41;  // keep the COBS framing: no new delimiter
+  s.link->write_bytes(wire, n);
+  s.link->skip_seq(1);
+  n = link::encode_message(bad, static_cast<std::uint16_t>(s.link->next_seq() - 2), wire, sizeof wire);
+  s.link->write_bytes(wire, n);
+  s.link->drain(0.1);
+  EXPECT_TRUE(s.link->unclaimed_duties().empty()) << "the firmware answered a corrupt or repeated frame";
+  // The link still works and the controller saw neither frame: the next answer continues the good samples.
+  const link::PilDuties after = s.link->sample(s.sample);
+  EXPECT_EQ(after.state, static_cast<std::uint8_t>(link::SafetyState::running));
+  EXPECT_EQ(after.sample, good.sample + 1);
+  const link::Counters c = s.link->counters();
+  EXPECT_GE(c.crc_errors + c.length_errors, 1u);
+  EXPECT_EQ(c.seq_dropped, 1u);
+  EXPECT_TRUE(s.link->fault_reports().empty())
+      << "fault " << static_cast<int>(s.link->fault_reports().front().fault) << " joint "
+      << static_cast<int>(s.link->fault_reports().front().joint);
+  // Only corrupt frames from now on: the link times out, the outputs go to zero with fault link_timeout.
+  for (int k = 0; k < 60; ++k) {
+    n = link::encode_message(bad, s.link->next_seq(), wire, sizeof wire);
+    wire[n - 3] ^= 0x01;
+    if (wire[n - 3] == 0) wire[n - 3] = 0x02;
+    s.link->write_bytes(wire, n);
+    s.link->skip_seq(1);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  s.link->drain(0.5);
+  ASSERT_FALSE(s.link->fault_reports().empty());
+  EXPECT_EQ(s.link->fault_reports().front().fault, static_cast<std::uint8_t>(link::Fault::link_timeout));
+  const link::PilDuties z = s.link->sample(s.sample);
+  EXPECT_EQ(z.state, static_cast<std::uint8_t>(link::SafetyState::disarmed));
+  EXPECT_EQ(z.fault, static_cast<std::uint8_t>(link::Fault::link_timeout));
+  EXPECT_TRUE(all_zero(z.duty));
+}
+
+TEST_F(Pil, ASilentHostTripsTheLinkTimeoutAndZeroesTheOutputs) {
+  Session s(qemu_options(), 300);
+  ASSERT_FALSE(all_zero(s.warm_up().duty));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  s.link->drain(0.2);
+  ASSERT_EQ(s.link->fault_reports().size(), 1u);
+  EXPECT_EQ(s.link->fault_reports()[0].fault, static_cast<std::uint8_t>(link::Fault::link_timeout));
+  const link::PilDuties z = s.link->sample(s.sample);
+  EXPECT_EQ(z.state, static_cast<std::uint8_t>(link::SafetyState::disarmed));
+  EXPECT_TRUE(all_zero(z.duty));
+  // It stays there until an explicit rearm and start.
+  EXPECT_TRUE(all_zero(s.link->sample(s.sample).duty));
+}
+
+TEST_F(Pil, AnAdcReadingOutOfRangeTripsNamingTheJointAndTheCount) {
+  Session s(qemu_options(), 5000);
+  ASSERT_FALSE(all_zero(s.warm_up().duty));
+  link::PilSample bad = s.sample;
+  bad.counts[2] = 4095;  // beyond joint 3's limit of 135 degrees plus the margin
+  const link::PilDuties z = s.link->sample(bad);
+  EXPECT_EQ(z.state, static_cast<std::uint8_t>(link::SafetyState::disarmed));
+  EXPECT_EQ(z.fault, static_cast<std::uint8_t>(link::Fault::adc_range));
+  EXPECT_TRUE(all_zero(z.duty));
+  s.link->drain(0.1);
+  ASSERT_EQ(s.link->fault_reports().size(), 1u);
+  EXPECT_EQ(s.link->fault_reports()[0].fault, static_cast<std::uint8_t>(link::Fault::adc_range));
+  EXPECT_EQ(s.link->fault_reports()[0].joint, 2);
+  EXPECT_EQ(s.link->fault_reports()[0].count, 4095);
+  EXPECT_TRUE(all_zero(s.link->sample(s.sample).duty));  // good readings again: still zero until rearm
+}
+
+TEST_F(Pil, ANanGainIsRefusedTripsAndIsNotApplied) {
+  Session s(qemu_options(), 5000);
+  const link::PilDuties before = s.warm_up();
+  ASSERT_FALSE(all_zero(before.duty));
+  link::SetParam nan_gain;
+  nan_gain.set_name("f_b");
+  nan_gain.joint_mask = 0x3F;
+  for (float& v : nan_gain.value) v = 500.0f;
+  nan_gain.value[4] = std::numeric_limits<float>::quiet_NaN();
+  const link::Ack a = s.link->command(nan_gain);
+  EXPECT_EQ(a.result, link::Result::invalid_value);
+  EXPECT_EQ(a.joint, 4);
+  const link::PilDuties z = s.link->sample(s.sample);
+  EXPECT_EQ(z.fault, static_cast<std::uint8_t>(link::Fault::parameter_refused));
+  EXPECT_TRUE(all_zero(z.duty));
+  ASSERT_FALSE(s.link->fault_reports().empty());
+  EXPECT_EQ(s.link->fault_reports()[0].fault, static_cast<std::uint8_t>(link::Fault::parameter_refused));
+  // Nothing of the refused message was applied, not even the finite values: after rearm and start the same
+  // two samples give the same duties, bit for bit, as before it.
+  EXPECT_EQ(s.link->command(link::Rearm{}).result, link::Result::ok);
+  link::Start st;
+  st.mode = link::RunMode::pil;
+  st.rate_hz = 1000;
+  st.link_timeout_ms = 5000;
+  EXPECT_EQ(s.link->command(st).result, link::Result::ok);
+  const link::PilDuties again = s.warm_up();
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(again.duty[i], before.duty[i]) << "joint " << i + 1;
+}
+
+TEST(PilScenario, RefusesWhatTheFirmwareCannotRun) {
+  const std::string dir = std::string(ISMC_SOURCE_DIR) + "/examples/";
+  EXPECT_THROW(check_pil_scenario(load_scenario(dir + "two_link_table3_ismc.yaml")), InputError);
+  EXPECT_THROW(check_pil_scenario(load_scenario(dir + "iust6r_track.yaml", {"controller.type=smc"})), InputError);
+  EXPECT_THROW(check_pil_scenario(load_scenario(dir + "iust6r_track.yaml", {"controller.nominal_payload.mass=0.2"})),
+               InputError);
+  EXPECT_THROW(check_pil_scenario(load_scenario(dir + "iust6r_track.yaml", {"sim.period=0.0007", "sim.substep=0.0007"})), InputError);
+  EXPECT_NO_THROW(check_pil_scenario(load_scenario(dir + "iust6r_track.yaml", {"plant.payload.mass=0.5"})));
+}
+
+}  // namespace
+}  // namespace ismc
