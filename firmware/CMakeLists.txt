@@ -9,7 +9,7 @@ if(NOT CMAKE_CROSSCOMPILING)
   message(FATAL_ERROR "configure firmware/ with -DCMAKE_TOOLCHAIN_FILE=firmware/cmake/arm-none-eabi.cmake")
 endif()
 if(NOT CMAKE_BUILD_TYPE)
-  set(CMAKE_BUILD_TYPE MinSizeRel)
+  set(CMAKE_BUILD_TYPE Release)
 endif()
 
 set(CMAKE_CXX_STANDARD 20)
@@ -24,11 +24,22 @@ set(ISMC_FW ${CMAKE_CURRENT_SOURCE_DIR})
 find_path(ISMC_EIGEN_DIR Eigen/Core PATHS /usr/include/eigen3 /usr/local/include/eigen3
           NO_DEFAULT_PATH NO_CMAKE_FIND_ROOT_PATH REQUIRED)
 
-# Optimisation: -Os (MinSizeRel, the default) or -O2 (Release); both keep NDEBUG (Eigen's index checks off).
+# Optimisation: -O2 (Release, the default: the control step is 12 % shorter than at -Os and the images stay far
+# below the flash budget, docs/PERFORMANCE.md) or -Os (MinSizeRel); both keep NDEBUG (Eigen's index checks off).
 set(CMAKE_CXX_FLAGS_MINSIZEREL "-Os -DNDEBUG")
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 set(CMAKE_C_FLAGS_MINSIZEREL "-Os -DNDEBUG")
 set(CMAKE_C_FLAGS_RELEASE "-O2 -DNDEBUG")
+
+# The controller the images run (firmware/app/config.hpp): ismc (the default), pd_gravity, computed_torque,
+# smc, boundary_layer_smc. The host's tests of the firmware (tests/firmware) expect ismc.
+set(ISMC_FW_CONTROLLER ismc CACHE STRING "controller of the images")
+set(ISMC_FW_CONTROLLERS ismc pd_gravity computed_torque smc boundary_layer_smc)
+set_property(CACHE ISMC_FW_CONTROLLER PROPERTY STRINGS ${ISMC_FW_CONTROLLERS})
+list(FIND ISMC_FW_CONTROLLERS "${ISMC_FW_CONTROLLER}" ISMC_FW_CONTROLLER_ID)
+if(ISMC_FW_CONTROLLER_ID LESS 0)
+  message(FATAL_ERROR "ISMC_FW_CONTROLLER must be one of ${ISMC_FW_CONTROLLERS}")
+endif()
 
 # Budgets checked at link time (board linker scripts), on top of the chip's own 512 KB / 32 KB.
 set(ISMC_FLASH_BUDGET 131072 CACHE STRING "largest flash image (bytes)")
@@ -43,7 +54,8 @@ list(TRANSFORM ISMC_NO_HEAP_WRAP PREPEND "-Wl,--wrap=")
 add_library(ismc_fw_options INTERFACE)
 target_include_directories(ismc_fw_options INTERFACE ${ISMC_ROOT}/include ${ISMC_FW})
 target_include_directories(ismc_fw_options SYSTEM INTERFACE ${ISMC_EIGEN_DIR})
-target_compile_definitions(ismc_fw_options INTERFACE EIGEN_NO_MALLOC EIGEN_NO_IO EIGEN_DONT_VECTORIZE)
+target_compile_definitions(ismc_fw_options INTERFACE EIGEN_NO_MALLOC EIGEN_NO_IO EIGEN_DONT_VECTORIZE
+                                                    ISMC_FW_CONTROLLER_ID=${ISMC_FW_CONTROLLER_ID})
 target_compile_options(ismc_fw_options INTERFACE -g -Wall -Wextra -Wpedantic -Wdouble-promotion -fno-common)
 
 # The board-independent part, compiled once for both images.

@@ -2,11 +2,14 @@
 
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 
 #include "app/app.hpp"
 #include "app/text.hpp"
 #include "board/common/runtime.hpp"
 #include "hal/hal.hpp"
+#include "ismc/core/fast_math.hpp"
+#include "ismc/dynamics/bias.hpp"
 #include "ismc/dynamics/rnea.hpp"
 
 namespace ismc::firmware {
@@ -40,6 +43,32 @@ struct Stat {
 
 // Workspace for the breakdown's separate dynamics pass (not part of the application's RAM on the LPC1768).
 Data<float, 6> g_data;
+
+// The ISMC-specific parts of the breakdown (templates, so that the other controllers' builds discard them):
+// a = qdd_des - Lambda e_dot - w(s) and w(s) itself; the other controllers: qdd_des and no w.
+template <typename P> constexpr bool kIsIsmc = std::is_same_v<P, IsmcParams<float, 6>>;
+template <typename P> VecN<float, 6> law_acc(const P& p, const ControlInput<float, 6>& in, const VecN<float, 6>& s) noexcept {
+  if constexpr (kIsIsmc<P>)
+    return in.qdd_des - p.lambda.cwiseProduct(in.qd - in.qd_des) - ismc_w<float, 6>(s, p);
+  else
+    return in.qdd_des;
+}
+template <typename P> VecN<float, 6> law_w(const P& p, const VecN<float, 6>& s) noexcept {
+  if constexpr (kIsIsmc<P>)
+    return ismc_w<float, 6>(s, p);
+  else
+    return VecN<float, 6>::Zero();
+}
+// The arguments of exp(-beta/|s|) and tanh(|s|/eps) of joint 1 (ISMC), else fixed ones.
+template <typename P> void law_exp_tanh_args(const P& p, float s0, float& xe, float& xt) noexcept {
+  if constexpr (kIsIsmc<P>) {
+    xe = -(p.beta(0) / std::fabs(s0));
+    xt = std::fabs(s0) / p.eps(0);
+  } else {
+    xe = -7.7f;
+    xt = 2.6f;
+  }
+}
 
 }  // namespace
 
@@ -98,7 +127,10 @@ int run_selftest() noexcept {
   const std::size_t stack_steps = board::stack_high_water();
 
   // Breakdown of the control phase at the last sample's state: the joint rotations, a whole Newton-Euler
-  // pass, the correction w(s), measured one at a time on the same numbers.
+  // pass, the correction w(s) of ISMC, measured one at a time on the same numbers. For the other
+  // controllers (a build-time choice, config.hpp) the pass is the one their law runs (g(q) for PD + g,
+  // rnea at the reference acceleration for the others) and there is no w(s).
+  constexpr bool kIsmc = kIsIsmc<Controller::Params>;
   const ControlInput<float, 6>& in = a.input();
   const ControlOutput<float, 6>& out = a.output();
   const Model<float, 6>& model = a.controller().nominal();
@@ -106,17 +138,22 @@ int run_selftest() noexcept {
   std::uint32_t t0 = hal::cost_now();
   detail::update_joint_rotations(model, g_data, in.q);
   std::uint32_t t1 = hal::cost_now();
-  const VecN<float, 6> acc = in.qdd_des - p.lambda.cwiseProduct(in.qd - in.qd_des) - ismc_w<float, 6>(out.s, p);
+  const VecN<float, 6> acc = law_acc(p, in, out.s);
   std::uint32_t t2 = hal::cost_now();
-  rnea(model, g_data, in.q, in.qd, acc);
+  if constexpr (std::is_same_v<Controller, PdGravity<float, 6>>)
+    gravity(model, g_data, in.q);
+  else
+    rnea(model, g_data, in.q, in.qd, acc);
   std::uint32_t t3 = hal::cost_now();
-  const VecN<float, 6> w = ismc_w<float, 6>(out.s, p);
+  const VecN<float, 6> w = law_w(p, out.s);
   std::uint32_t t4 = hal::cost_now();
-  const std::uint32_t rot = App::scale(t1 - t0), dyn = App::scale(t3 - t2), law_w = App::scale(t4 - t3);
+  const std::uint32_t rot = App::scale(t1 - t0), dyn = App::scale(t3 - t2), law_w = kIsmc ? App::scale(t4 - t3) : 0u;
   const std::uint32_t ctl = control.max;
   const std::uint32_t rest = ctl > dyn + law_w ? ctl - dyn - law_w : 0;
-  const float tau_check = (g_data.tau - out.tau).cwiseAbs().maxCoeff();
-  ok = ok && tau_check <= 1e-3f * (1.0f + out.tau.cwiseAbs().maxCoeff()) && w.allFinite();
+  if (kIsmc) {
+    const float tau_check = (g_data.tau - out.tau).cwiseAbs().maxCoeff();
+    ok = ok && tau_check <= 1e-3f * (1.0f + out.tau.cwiseAbs().maxCoeff()) && math::all_finite(w);
+  }
 
   t.str("summary steps ").u(kSteps).str(" total_max ").u(total.max).str(" total_mean ").u(total.mean(kSteps))
       .str(" sensor_max ").u(sensor.max).str(" control_max ").u(control.max).str(" output_max ").u(output.max);
@@ -124,6 +161,35 @@ int run_selftest() noexcept {
   t.str("breakdown sensor ").u(sensor.max).str(" dynamics ").u(dyn).str(" rotations ").u(rot).str(" law_w ").u(law_w)
       .str(" law_rest ").u(rest).str(" output ").u(output.max);
   line(t);
+  // The float elementary functions (core/fast_math.hpp) on the chip: the cost of one call at the
+  // arguments of the last sample (joint 1's angle; for ISMC exp(-beta/|s|) and tanh(|s|/eps) of joint 1,
+  // otherwise -7.7 and 2.6; minus the cost of an empty measurement), and the result bits at a few
+  // arguments, which the host test compares bit for bit with the host's own evaluation.
+  {
+    float xe = 0.0f, xt = 0.0f;
+    law_exp_tanh_args(p, out.s(0), xe, xt);
+    volatile float vq = in.q(0), ve = xe, vt = xt;
+    float sink = 0.0f;
+    const std::uint32_t e0 = hal::cost_now(), e1 = hal::cost_now();
+    const math::SinCos<float> sc = math::sincos(vq);
+    const std::uint32_t c1 = hal::cost_now();
+    sink += math::exp(ve);
+    const std::uint32_t c2 = hal::cost_now();
+    sink += math::tanh(vt);
+    const std::uint32_t c3 = hal::cost_now();
+    const std::uint32_t empty = e1 - e0;
+    t.str("elementary sincos ").u(App::scale(c1 - e1 - empty)).str(" exp ").u(App::scale(c2 - c1 - empty))
+        .str(" tanh ").u(App::scale(c3 - c2 - empty)).str(" sink ").f(sink + sc.sin + sc.cos);
+    line(t);
+    const float xs[] = {in.q(0), in.q(1), in.q(2), in.q(3), in.q(4), in.q(5), -7.7f, 2.6f, 0.1f, 1234.5f, -40.0f};
+    std::uint32_t k = 0;
+    for (float x : xs) {
+      const math::SinCos<float> r = math::sincos(x);
+      t.str("fastmath").u(k++).str(" ").f(x).str(" ").f(r.sin).str(" ").f(r.cos).str(" ").f(math::exp(x))
+          .str(" ").f(math::tanh(x));
+      line(t);
+    }
+  }
   t.str("stack used ").u(static_cast<std::uint32_t>(stack_steps)).str(" of ").u(static_cast<std::uint32_t>(board::stack_size()));
   line(t);
   // The last sample, exactly: counts (and the previous sample's), measured state, reference, period,

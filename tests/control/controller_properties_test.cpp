@@ -242,10 +242,17 @@ TYPED_TEST(ControllerProperties, MatchesAnIndependentEvaluationOfItsLaw) {
       EXPECT_TRUE(out.s.isZero(0.0));  // no sliding surface in PD and computed torque
       EXPECT_EQ(out.flags.outside_layer, 0u);
     }
-    // The split is consistent to one rounding of tau.
+    // The split is consistent to the roundings of tau_eq = fl(tau - tau_corr) and of the sum here: with
+    // u = eps/2, |fl(tau_eq + tau_corr) - tau| <= u |tau - tau_corr| + u |tau_eq + tau_corr| per joint, i.e.
+    // u (|tau_eq| + |tau|) to first order (the final subtraction of two close numbers is exact). When
+    // tau_eq and tau_corr nearly cancel, |tau_eq| is well above |tau|, so the bound is per joint; eps
+    // (twice u) leaves a factor of 2 for the second-order terms.
     EXPECT_TRUE(out.flags.split_valid);
-    EXPECT_LE((out.tau_eq + out.tau_corr - out.tau).cwiseAbs().maxCoeff(),
-              4.0 * std::numeric_limits<double>::epsilon() * TestFixture::scale(out.tau));
+    const double eps = std::numeric_limits<double>::epsilon();
+    for (int i = 0; i < TestFixture::N; ++i)
+      EXPECT_LE(std::abs(out.tau_eq(i) + out.tau_corr(i) - out.tau(i)),
+                eps * (std::abs(out.tau_eq(i)) + std::abs(out.tau(i))) + std::numeric_limits<double>::min())
+          << "trial " << trial << " joint " << i << " tau " << out.tau(i) << " tau_eq " << out.tau_eq(i);
   }
 }
 

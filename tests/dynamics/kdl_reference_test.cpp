@@ -4,7 +4,7 @@
 // wrench), forward dynamics (from KDL's M and c + g), FK of every link frame and the tool, the Jacobian and
 // Jdot qd, for every built-in model (as shipped, and with a payload and tool offset added) and for random
 // robots with full inertia tensors, armature, payload, tool offset and base pose: 20 six-joint robots per DH
-// convention, and 2- and 7-joint chains.
+// convention, and 1-, 2- and 7-joint chains.
 //
 // Tolerance: |ours - KDL| <= 1e-9 * max(1, largest |entry| of KDL's result), element-wise over the quantity:
 // absolute for results up to 1 (in SI units), relative to the magnitude of the result above that (the Puma's
@@ -206,7 +206,7 @@ TEST(KdlReference, RandomSixJointRobotsStandardDh) {
   std::mt19937 rng(11);
   for (int r = 0; r < 20; ++r) {
     RobotDescription d = test_support::random_robot(rng, 6, DhConvention::standard);
-    d.name += "#" + std::to_string(r);
+    d.name.append("#").append(std::to_string(r));  // append: no false -Wrestrict (GCC 12)
     compare_with_kdl(d, 1000u + static_cast<std::uint32_t>(r));
   }
 }
@@ -215,19 +215,21 @@ TEST(KdlReference, RandomSixJointRobotsModifiedDh) {
   std::mt19937 rng(12);
   for (int r = 0; r < 20; ++r) {
     RobotDescription d = test_support::random_robot(rng, 6, DhConvention::modified);
-    d.name += "#" + std::to_string(r);
+    d.name.append("#").append(std::to_string(r));  // append: no false -Wrestrict (GCC 12)
     compare_with_kdl(d, 2000u + static_cast<std::uint32_t>(r));
   }
 }
 
-TEST(KdlReference, RandomTwoAndSevenJointChains) {
+TEST(KdlReference, RandomOneTwoAndSevenJointChains) {
+  // One joint: the Newton-Euler pass writes joint 0 out separately (it starts from rest) and has no
+  // general joint at all; two and seven: the first and the last general joint meet or lie far apart.
   std::mt19937 rng(13);
   std::uint32_t seed = 3000;
-  for (int dof : {2, 7})
+  for (int dof : {1, 2, 7})
     for (DhConvention conv : {DhConvention::standard, DhConvention::modified})
       for (int r = 0; r < 5; ++r) {
         RobotDescription d = test_support::random_robot(rng, dof, conv);
-        d.name += "#" + std::to_string(r);
+        d.name.append("#").append(std::to_string(r));  // append: no false -Wrestrict (GCC 12)
         compare_with_kdl(d, seed++);
       }
 }
@@ -295,6 +297,9 @@ TEST(KdlReference, ToolWrench) {
   compare_tool_wrench<6>(test_support::random_robot(rng, 6, DhConvention::standard), 402);
   compare_tool_wrench<6>(test_support::random_robot(rng, 6, DhConvention::modified), 403);
   compare_tool_wrench<7>(test_support::random_robot(rng, 7, DhConvention::modified), 404);
+  // The wrench on body 0 of a one-joint chain (only the z moment of joint 0 is formed there).
+  compare_tool_wrench<1>(test_support::random_robot(rng, 1, DhConvention::standard), 405);
+  compare_tool_wrench<1>(test_support::random_robot(rng, 1, DhConvention::modified), 406);
 }
 
 }  // namespace

@@ -2,8 +2,11 @@
 // Cortex-M3 with semihosting and -icount shift=6,align=off,sleep=off, runs its self-test and checks:
 // - it passes (exit code 0): every sample ran with status ok and finite duties in [-1, 1];
 // - the counts are exact: a second boot reports the same instruction count for every sample;
-// - the float ISMC step computed on the Cortex-M3 (soft-float, newlib's sinf/cosf/tanhf/expf) agrees with
-//   the double-precision controller on the host, fed the same input, within float rounding;
+// - the float ISMC step computed on the Cortex-M3 (soft-float; sin, cos, exp, tanh from core/fast_math.hpp
+//   in integer arithmetic) agrees with the double-precision controller on the host, fed the same input,
+//   within float rounding;
+// - those elementary functions give on the chip the same bits as on the host (the self-test's fastmath
+//   rows);
 // - the ADC conversion and the speed estimate on the target agree with the host's.
 // Skipped when qemu-system-arm or arm-none-eabi-gcc is missing; fails when the tools are there but the image
 // was not built. The image is looked for in $ISMC_FIRMWARE_DIR, then <build dir>/firmware, then
@@ -25,6 +28,7 @@
 
 #include "../../firmware/app/config.hpp"
 #include "ismc/control/ismc.hpp"
+#include "ismc/core/fast_math.hpp"
 #include "ismc/drive/motor_duty.hpp"
 #include "ismc/model/builtin.hpp"
 
@@ -140,6 +144,9 @@ TEST_F(QemuSelftest, Passes) {
   std::printf("ISMC step on the Cortex-M3 (instructions): %s\n", text.c_str());
   EXPECT_GT(std::stoul(field(s, "total_max")), 0u);
   EXPECT_GE(std::stoul(field(s, "total_max")), std::stoul(field(s, "total_mean")));
+  // The whole ISMC step (sensor processing, control, output) within its budget of 50,000 Cortex-M3
+  // instructions (docs/PERFORMANCE.md; the counts are exact under -icount, so this cannot flicker).
+  EXPECT_LT(std::stoul(field(s, "total_max")), 50000u);
 }
 
 TEST_F(QemuSelftest, InstructionCountsAreExactlyRepeatable) {
@@ -171,6 +178,39 @@ TEST_F(QemuSelftest, TargetAdcAndSpeedMatchTheHost) {
     EXPECT_EQ(q(i), cal.joint[i].angle(ci)) << i;
     const double v = (static_cast<double>(cal.joint[i].angle(ci)) - cal.joint[i].angle(pi)) / 1e-3;
     EXPECT_NEAR(qd(i), v, 1e-5 * (1.0 + std::abs(v))) << i;
+  }
+}
+
+TEST_F(QemuSelftest, ElementaryFunctionsGiveTheSameBitsOnTheTargetAndTheHost) {
+  int rows = 0;
+  for (int k = 0;; ++k) {
+    std::string key("fastmath");
+    key.append(std::to_string(k));  // append, not operator+ (a false -Wrestrict in GCC 12 at -O3)
+    const auto it = run_->rows.find(key);
+    if (it == run_->rows.end()) break;
+    ++rows;
+    ASSERT_EQ(it->second.size(), 5u) << k;
+    const float x = bits(it->second[0]);
+    const math::SinCos<float> sc = math::sincos(x);
+    const float host[4] = {sc.sin, sc.cos, math::exp(x), math::tanh(x)};
+    const char* names[4] = {"sin", "cos", "exp", "tanh"};
+    for (int j = 0; j < 4; ++j)
+      EXPECT_EQ(std::bit_cast<std::uint32_t>(bits(it->second[static_cast<std::size_t>(j) + 1])),
+                std::bit_cast<std::uint32_t>(host[j]))
+          << names[j] << "(" << x << ")";
+  }
+  EXPECT_GE(rows, 11);
+  // One call each costs about a hundred instructions (newlib's soft-float sinf + cosf, expf, tanhf: 2,200,
+  // 850-1,200, 1,800-2,000); the figures are in docs/PERFORMANCE.md.
+  const auto& e = run_->rows["elementary"];
+  ASSERT_FALSE(e.empty());
+  for (const char* f : {"sincos", "exp", "tanh"}) {
+    const std::string v = field(e, f);
+    ASSERT_FALSE(v.empty()) << f;
+    std::string name("instructions_");
+    name.append(f);
+    RecordProperty(name, v);
+    EXPECT_GT(std::stoul(v), 0u) << f;
   }
 }
 

@@ -14,6 +14,7 @@
 
 #include "ismc/control/mass_times.hpp"
 #include "ismc/control/params.hpp"
+#include "ismc/core/fast_math.hpp"
 #include "ismc/core/status.hpp"
 #include "ismc/core/types.hpp"
 #include "ismc/dynamics/rnea.hpp"
@@ -90,9 +91,10 @@ namespace detail {
 template <typename S> constexpr S sgn(S x) noexcept { return x > S(0) ? S(1) : (x < S(0) ? S(-1) : S(0)); }
 
 /// non_finite_input if any number of the input is NaN or infinite, invalid_parameter if dt <= 0.
+/// (math::all_finite: an exponent test on the bits, not Eigen's allFinite, which computes x - x.)
 template <typename S, int N> Status check_input(const ControlInput<S, N>& in) noexcept {
-  if (!in.q.allFinite() || !in.qd.allFinite() || !in.q_des.allFinite() || !in.qd_des.allFinite() ||
-      !in.qdd_des.allFinite() || !std::isfinite(in.dt))
+  if (!math::all_finite(in.q) || !math::all_finite(in.qd) || !math::all_finite(in.q_des) ||
+      !math::all_finite(in.qd_des) || !math::all_finite(in.qdd_des) || !math::is_finite(in.dt))
     return Status::non_finite_input;
   if (!(in.dt > S(0))) return Status::invalid_parameter;
   return Status::ok;
@@ -160,7 +162,8 @@ template <typename S, int N, typename P> class ControllerBase {
   }
   /// Common exit: a non-finite torque is refused (zero output, non_finite_output).
   Status finish(ControlOutput<S, N>& out) noexcept {
-    if (!out.tau.allFinite() || !out.s.allFinite() || !out.tau_eq.allFinite() || !out.tau_corr.allFinite())
+    if (!math::all_finite(out.tau) || !math::all_finite(out.s) || !math::all_finite(out.tau_eq) ||
+        !math::all_finite(out.tau_corr))
       return reject(out, Status::non_finite_output);
     ++samples_;
     last_status_ = Status::ok;

@@ -17,6 +17,7 @@
 
 #include "ismc/control/controller.hpp"
 #include "ismc/control/params.hpp"
+#include "ismc/core/fast_math.hpp"
 
 namespace ismc {
 
@@ -27,20 +28,12 @@ template <typename S> constexpr S ismc_exp_cut() noexcept { return sizeof(S) <= 
 /// tanh(x) rounds to exactly 1 in S beyond this x (1 - tanh x ~ 2 exp(-2x) < half an ulp below 1).
 template <typename S> constexpr S ismc_tanh_cut() noexcept { return sizeof(S) <= 4 ? S(9.1) : S(19.1); }
 
-/// tanh(y) for y >= 0. In float and for y < 1/4 (the regime near the sliding surface, where the controller
-/// spends its time) the odd Taylor series to y^9: alternating, so its truncation error is below the next
-/// term, 1382/155925 y^11 < 9e-9 y, i.e. under half an ulp of float; about 10 multiply-adds instead of
-/// ~2000 instructions for a soft-float tanhf. Otherwise std::tanh.
+/// tanh(y) for y >= 0: math::tanh (std::tanh in double; in float the integer implementation of
+/// core/fast_math.hpp, within 1 ulp, about a hundred instructions on the Cortex-M3 instead of ~2000 for
+/// a soft-float tanhf).
 template <typename S> S tanh_nonneg(S y) noexcept {
-  using std::tanh;
   if (y > ismc_tanh_cut<S>()) return S(1);
-  if constexpr (sizeof(S) <= 4) {
-    if (y < S(0.25)) {
-      const S y2 = y * y;
-      return y * (S(1) + y2 * (S(-1.0 / 3) + y2 * (S(2.0 / 15) + y2 * (S(-17.0 / 315) + y2 * S(62.0 / 2835)))));
-    }
-  }
-  return tanh(y);
+  return math::tanh(y);
 }
 }  // namespace detail
 
@@ -48,19 +41,18 @@ template <typename S> S tanh_nonneg(S y) noexcept {
 ///   w(s) = [f_b + alpha exp(-beta / |s|)] tanh(s / eps) + gamma s.
 /// Exact at s = 0 (returns s itself, i.e. +-0), no division by zero, odd by construction (evaluated on |s|
 /// and signed afterwards), finite for every finite s whenever (f_b + alpha) + gamma |s| is finite in S.
-/// Cost in soft float: two divisions, plus expf only while |s| > beta / 87, plus tanhf only while
-/// |s| / eps is in [1/4, 9.1] (a short polynomial below, the constant 1 above).
+/// Cost in soft float: two divisions, plus math::exp only while |s| > beta / 87, plus math::tanh only
+/// while |s| / eps <= 9.1 (the constant 1 above); both in integer arithmetic for float (fast_math.hpp).
 /// Preconditions (as validated by IsmcParams): f_b, alpha, beta, gamma >= 0 and eps > 0. A NaN s gives NaN.
 /// Bounds (eq. (3.4)): f_b tanh(|s|/eps) + gamma |s| <= |w| <= f_b tanh(|s|/eps) + gamma |s| + alpha exp(-beta/|s|)
 /// <= f_b + alpha + gamma |s|.
 template <typename S> S ismc_w(S s, S f_b, S alpha, S beta, S gamma, S eps) noexcept {
   using std::abs;
-  using std::exp;
   const S a = abs(s);
   if (a == S(0)) return s;
   // exp(-beta/a) only where it is not below the cut: a * cut > beta (no division otherwise; a * cut may
   // overflow to inf or underflow to 0, both compare correctly).
-  const S ex = a * detail::ismc_exp_cut<S>() > beta ? exp(-(beta / a)) : S(0);
+  const S ex = a * detail::ismc_exp_cut<S>() > beta ? math::exp(S(-(beta / a))) : S(0);
   const S th = detail::tanh_nonneg<S>(a / eps);  // a / eps in (0, inf]
   const S mag = (f_b + alpha * ex) * th + gamma * a;
   return s > S(0) ? mag : -mag;

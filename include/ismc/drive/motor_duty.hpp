@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "ismc/core/fast_math.hpp"
 #include "ismc/core/types.hpp"
 #include "ismc/model/model.hpp"
 
@@ -52,20 +53,16 @@ DutyResult torque_to_duty(const MotorLine<S, N>& m, const VecN<S, N>& tau, const
   DutyResult r;
   for (int i = 0; i < N; ++i) {
     const S d = tau(i) * m.inv_stall_torque(i) + qd(i) * m.inv_no_load_speed(i);
-    if (!std::isfinite(d)) {
+    // Finiteness and the clip from the bits (math::is_finite, math::clip_unit): the same decisions as
+    // isfinite(d) and d > 1, d < -1, without four soft-float comparisons per joint on the Cortex-M3.
+    if (!math::is_finite(d)) {
       duty(i) = S(0);
       if (r.non_finite_joint < 0) r.non_finite_joint = i;
       continue;
     }
-    if (d > S(1)) {
-      duty(i) = S(1);
-      r.saturated |= std::uint32_t{1} << i;
-    } else if (d < S(-1)) {
-      duty(i) = S(-1);
-      r.saturated |= std::uint32_t{1} << i;
-    } else {
-      duty(i) = d;
-    }
+    bool clipped = false;
+    duty(i) = math::clip_unit(d, clipped);
+    if (clipped) r.saturated |= std::uint32_t{1} << i;
   }
   return r;
 }

@@ -3,27 +3,35 @@
 /// Forward kinematics of the serial chain: world poses of every joint frame, every DH link frame and the
 /// tool. Results in data.joint_pose, data.link_pose, data.tool_pose.
 
-#include <cmath>
-
+#include "ismc/core/fast_math.hpp"
 #include "ismc/model/data.hpp"
 #include "ismc/model/model.hpp"
 
 namespace ismc {
 
 namespace detail {
-/// R_i = F_i.R * Rz(q_i + offset_i) for every joint: the only q-dependent part of the chain.
+/// R_i = F_i.R * Rz(q_i + offset_i) for every joint: the only q-dependent part of the chain; also keeps
+/// cos and sin of each angle (data.cos_q, data.sin_q; math::sincos, i.e. std:: in double). For i >= 1
+/// F_i.R = Rx(alpha) (Model::twist_cos/twist_sin), so R_i = [c -s 0; ca s  ca c  -sa; sa s  sa c  ca]:
+/// four products instead of the twelve of the general form that joint 0 (base pose) needs.
 template <typename S, int N>
 void update_joint_rotations(const Model<S, N>& model, Data<S, N>& data, const VecN<S, N>& q) noexcept {
-  using std::cos;
-  using std::sin;
   for (int i = 0; i < N; ++i) {
-    const S th = q(i) + model.theta_offset()(i);
-    const S c = cos(th), s = sin(th);
-    const Mat3<S>& F = model.fixed(i).R;
-    Mat3<S>& R = data.R_rel[static_cast<std::size_t>(i)];
-    R.col(0) = c * F.col(0) + s * F.col(1);
-    R.col(1) = c * F.col(1) - s * F.col(0);
-    R.col(2) = F.col(2);
+    const auto k = static_cast<std::size_t>(i);
+    const math::SinCos<S> t = math::sincos(S(q(i) + model.theta_offset()(i)));
+    const S c = t.cos, s = t.sin;
+    data.cos_q[k] = c;
+    data.sin_q[k] = s;
+    Mat3<S>& R = data.R_rel[k];
+    if (i == 0) {
+      const Mat3<S>& F = model.fixed(i).R;
+      R.col(0) = c * F.col(0) + s * F.col(1);
+      R.col(1) = c * F.col(1) - s * F.col(0);
+      R.col(2) = F.col(2);
+    } else {
+      const S ca = model.twist_cos(i), sa = model.twist_sin(i);
+      R << c, -s, S(0), ca * s, ca * c, -sa, sa * s, sa * c, ca;
+    }
   }
 }
 }  // namespace detail

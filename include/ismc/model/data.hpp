@@ -18,13 +18,16 @@ template <typename S, int N> struct Data {
 
   // Kinematics.
   std::array<Mat3<S>, N> R_rel{};       ///< rotation joint frame i-1 -> i at the current q
+  std::array<S, N> cos_q{}, sin_q{};    ///< cos and sin of q_i + theta_offset_i (with R_rel)
   std::array<Pose<S>, N> joint_pose{};  ///< world pose of joint frame J_i (origin on axis i, z along it)
   std::array<Pose<S>, N> link_pose{};   ///< world pose of link frame i (DH frame i)
   Pose<S> tool_pose{};                  ///< world pose of the tool
   Mat6N<S, N> J = Mat6N<S, N>::Zero();  ///< geometric Jacobian in the world frame, linear rows over angular
   Vec6<S> jdot_qd = Vec6<S>::Zero();    ///< bias term Jdot(q, qd) qd, linear over angular
 
-  // Recursive Newton-Euler workspace, in joint frames.
+  // Recursive Newton-Euler workspace, in joint frames. rnea() leaves in f[i], n[i] (i >= 1) the force and
+  // the moment about the joint-frame origin that body i needs (body 0's are not formed); mass_times
+  // leaves its own.
   std::array<Vec3<S>, N> w{}, wd{}, vd{}, f{}, n{};
 
   // Dynamics results.

@@ -43,6 +43,9 @@ template <typename S> struct BodyInertia {
   Mat3<S> inertia_com = Mat3<S>::Zero();  ///< about the centre of mass, joint-frame axes
   Mat3<S> inertia_origin = Mat3<S>::Zero();  ///< about the joint-frame origin
   Vec3<S> first_moment = Vec3<S>::Zero();    ///< mass * com
+  /// Second moment about the joint-frame origin, J = sum m r r^T = tr(I_o)/2 1 - I_o (the Euler tensor of
+  /// the Newton-Euler pass in rnea.hpp: the moment about the origin is h x a_o + vec(Omega J - J Omega^T)).
+  Mat3<S> second_moment = Mat3<S>::Zero();
 };
 
 template <typename S, int N> class Model {
@@ -64,6 +67,14 @@ template <typename S, int N> class Model {
   const Pose<S>& fixed(int i) const noexcept { return fixed_[static_cast<std::size_t>(i)]; }
   /// Transpose of fixed(i).R, kept to save a transpose in the hot loops.
   const Mat3<S>& fixed_rt(int i) const noexcept { return fixed_rt_[static_cast<std::size_t>(i)]; }
+  /// For i >= 1, fixed(i).R is the DH twist Rx(alpha) exactly (entries 1 and 0 where Rx has them, both
+  /// conventions, see the file comment): its cosine and sine, fixed(i).R(1,1) and fixed(i).R(2,1). Only
+  /// joint 0's fixed rotation (which carries the base pose) is a general rotation.
+  S twist_cos(int i) const noexcept { return fixed(i).R(1, 1); }
+  S twist_sin(int i) const noexcept { return fixed(i).R(2, 1); }
+  /// -gravity in joint 0's frame before its rotation, fixed(0).R^T (-g): the base's acceleration that
+  /// stands in for gravity in the Newton-Euler pass.
+  const Vec3<S>& base_acceleration() const noexcept { return base_acc_; }
   /// Fixed transform from joint frame i to link frame i.
   const Pose<S>& to_link(int i) const noexcept { return to_link_[static_cast<std::size_t>(i)]; }
   /// Tool pose in joint frame N-1.
@@ -118,6 +129,7 @@ template <typename S, int N> class Model {
       fixed_[i] = (i == 0 ? params_.base : to_link_[i - 1]) * pre[i];
       fixed_rt_[i] = fixed_[i].R.transpose();
     }
+    base_acc_ = fixed_rt_[0] * (-params_.gravity);
     tool_in_joint_ = to_link_[n - 1] * params_.tool;
     for (std::size_t i = 0; i < n; ++i) {
       const LinkParams<S>& l = params_.links[i];
@@ -139,12 +151,14 @@ template <typename S, int N> class Model {
       }
       b.first_moment = b.mass * b.com;
       b.inertia_origin = b.inertia_com - b.mass * skew<S>(b.com) * skew<S>(b.com);
+      b.second_moment = (b.inertia_origin.trace() / S(2)) * Mat3<S>::Identity() - b.inertia_origin;
     }
   }
 
   ModelParams<S, N> params_;
   std::array<Pose<S>, N> fixed_{};
   std::array<Mat3<S>, N> fixed_rt_{};
+  Vec3<S> base_acc_ = Vec3<S>::Zero();
   std::array<Pose<S>, N> to_link_{};
   Pose<S> tool_in_joint_{};
   std::array<BodyInertia<S>, N> bodies_{};
