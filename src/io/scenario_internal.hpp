@@ -92,6 +92,23 @@ template <int N> SimOptions<N> sim_options(const Scenario& sc) {
   return o;
 }
 
+/// The metrics of a run into the run-time sized result (also used by the PIL loop, pil/pil.hpp).
+template <int N> void copy_metrics(const Metrics<double, N>& m, ScenarioResult& out) {
+  out.max_abs_torque = m.max_abs_torque;
+  out.max_abs_applied = m.max_abs_applied;
+  out.max_abs_correction = m.max_abs_correction;
+  out.chattering_index = m.chattering_index;
+  out.max_joint_error = m.max_joint_error;
+  out.rms_joint_error = m.rms_joint_error;
+  out.saturated_fraction = m.saturated_fraction;
+  out.max_ee_error = m.max_ee_error;
+  out.rms_ee_error = m.rms_ee_error;
+  out.final_ee_error = m.final_ee_error;
+  out.energy_abs_power = m.energy_abs_power;
+  out.energy_torque_sq = m.energy_torque_sq;
+  out.duration_s = m.duration;
+}
+
 /// One run of controller C on N joints (the body of every run_<type>()).
 template <int N, typename C> ScenarioResult run_with(const Scenario& sc, const std::string& csv_path) {
   const auto* reference = std::get_if<JointTable<double, N>>(&sc.reference.table);
@@ -138,20 +155,7 @@ template <int N, typename C> ScenarioResult run_with(const Scenario& sc, const s
   out.fail_quantity = r.fail_quantity;
   out.samples = r.samples;
   out.wall_time_s = std::chrono::duration<double>(stop - start).count();
-  const Metrics<double, N>& m = r.metrics;
-  out.max_abs_torque = m.max_abs_torque;
-  out.max_abs_applied = m.max_abs_applied;
-  out.max_abs_correction = m.max_abs_correction;
-  out.chattering_index = m.chattering_index;
-  out.max_joint_error = m.max_joint_error;
-  out.rms_joint_error = m.rms_joint_error;
-  out.saturated_fraction = m.saturated_fraction;
-  out.max_ee_error = m.max_ee_error;
-  out.rms_ee_error = m.rms_ee_error;
-  out.final_ee_error = m.final_ee_error;
-  out.energy_abs_power = m.energy_abs_power;
-  out.energy_torque_sq = m.energy_torque_sq;
-  out.duration_s = m.duration;
+  copy_metrics(r.metrics, out);
   return out;
 }
 

@@ -309,22 +309,7 @@ PilResult run_pil(const Scenario& sc, const PilOptions& o, const std::string& cs
     const Vec3<double>& ee_des = reference->row(kr).p_desired;
     const VecN<double, N> corr = VecN<double, N>::Zero();  // the target does not compute the split
     acc.add(t, u_cmd, u, corr, VecN<double, N>(q - ref.q), qd, (ee - ee_des).norm(), lower, upper, T);
-    if (!csv_path.empty()) {
-      SimTraceRow<N> r;
-      r.t = t;
-      r.q = q;
-      r.qd = qd;
-      r.q_des = ref.q;
-      r.qd_des = ref.qd;
-      r.qdd_des = ref.qdd;
-      r.u_cmd = u_cmd;
-      r.u = u;
-      r.corr = corr;
-      r.s = s;
-      r.ee = ee;
-      r.ee_des = ee_des;
-      trace.push_back(r);
-    }
+    if (!csv_path.empty()) trace.push_back({t, q, qd, ref.q, ref.qd, ref.qdd, u_cmd, u, corr, s, ee, ee_des});
     samples = k + 1;
     const std::uint32_t c = d.cost();
     ++res.firmware.steps;
@@ -369,20 +354,7 @@ PilResult run_pil(const Scenario& sc, const PilOptions& o, const std::string& cs
   out.status = status;
   out.samples = samples;
   out.wall_time_s = std::chrono::duration<double>(stop - start).count();
-  const Metrics<double, N> mt = acc.result();
-  out.max_abs_torque = mt.max_abs_torque;
-  out.max_abs_applied = mt.max_abs_applied;
-  out.max_abs_correction = mt.max_abs_correction;
-  out.chattering_index = mt.chattering_index;
-  out.max_joint_error = mt.max_joint_error;
-  out.rms_joint_error = mt.rms_joint_error;
-  out.saturated_fraction = mt.saturated_fraction;
-  out.max_ee_error = mt.max_ee_error;
-  out.rms_ee_error = mt.rms_ee_error;
-  out.final_ee_error = mt.final_ee_error;
-  out.energy_abs_power = mt.energy_abs_power;
-  out.energy_torque_sq = mt.energy_torque_sq;
-  out.duration_s = mt.duration;
+  scenario_detail::copy_metrics<N>(acc.result(), out);
   return res;
 }
 

@@ -266,22 +266,9 @@ SimResult<N> simulate(const Model<double, N>& plant_model, C& controller, const 
     const Vec3<double>& ee_des = reference.row(kr).p_desired;
     acc.add(t, u_cmd, u, out.tau_corr.template cast<double>(), VecN<double, N>(q - ref.q), qd, (ee - ee_des).norm(),
             lower, upper, T);
-    if (trace != nullptr) {
-      SimTraceRow<N> r;
-      r.t = t;
-      r.q = q;
-      r.qd = qd;
-      r.q_des = ref.q;
-      r.qd_des = ref.qd;
-      r.qdd_des = ref.qdd;
-      r.u_cmd = u_cmd;
-      r.u = u;
-      r.corr = out.tau_corr.template cast<double>();
-      r.s = out.s.template cast<double>();
-      r.ee = ee;
-      r.ee_des = ee_des;
-      trace->push_back(r);
-    }
+    if (trace != nullptr)
+      trace->push_back({t, q, qd, ref.q, ref.qd, ref.qdd, u_cmd, u, out.tau_corr.template cast<double>(),
+                        out.s.template cast<double>(), ee, ee_des});
     res.samples = k + 1;
     if (k == K) break;
     bool ok = true;
