@@ -196,15 +196,17 @@ TEST_F(Pil, CorruptAndOutOfOrderFramesAreCountedAndNeverActedUpon) {
       << "fault " << static_cast<int>(s.link->fault_reports().front().fault) << " joint "
       << static_cast<int>(s.link->fault_reports().front().joint);
   // Only corrupt frames from now on: the link times out, the outputs go to zero with fault link_timeout.
-  for (int k = 0; k < 60; ++k) {
+  // How long that takes in real time depends on how fast emulated time runs while the firmware waits
+  // (docs/pil.md), so frames are sent every 50 ms until the report comes, for at most 30 s.
+  for (int k = 0; k < 600 && s.link->fault_reports().empty(); ++k) {
     n = link::encode_message(bad, s.link->next_seq(), wire, sizeof wire);
     wire[n - 3] ^= 0x01;
     if (wire[n - 3] == 0) wire[n - 3] = 0x02;
     s.link->write_bytes(wire, n);
     s.link->skip_seq(1);
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    s.link->drain(0.05);
+    EXPECT_TRUE(s.link->unclaimed_duties().empty()) << "the firmware answered a corrupt frame";
   }
-  s.link->drain(0.5);
   ASSERT_FALSE(s.link->fault_reports().empty());
   EXPECT_EQ(s.link->fault_reports().front().fault, static_cast<std::uint8_t>(link::Fault::link_timeout));
   const link::PilDuties z = s.link->sample(s.sample);
