@@ -10,6 +10,7 @@
 #include <string>
 
 #include "ismc/io/scenario.hpp"
+#include "ismc/io/trajectory_csv.hpp"
 
 namespace {
 
@@ -31,6 +32,7 @@ void run(benchmark::State& state, int with_csv) {
   const ismc::Scenario& s = scenario();
   const std::string csv = (std::filesystem::temp_directory_path() / "ismc_bench_trajectory.csv").string();
   double wall = 0.0, wall_reference = 0.0;
+  ismc::Trace trace;  // the run's trace in memory, reused from run to run
   long runs = 0;
   for (auto _ : state) {
     if (with_csv != 0) {
@@ -42,7 +44,13 @@ void run(benchmark::State& state, int with_csv) {
       state.ResumeTiming();
     }
     const auto t0 = std::chrono::steady_clock::now();
-    const ismc::ScenarioResult r = ismc::run_scenario(s, with_csv != 0 ? csv : std::string());
+    ismc::ScenarioResult r;
+    if (with_csv != 0) {
+      r = ismc::run_scenario(s, &trace);
+      ismc::write_trajectory_csv(csv, trace);
+    } else {
+      r = ismc::run_scenario(s);
+    }
     wall += seconds_since(t0);
     ++runs;
     if (!r.ok) state.SkipWithError(("simulation failed: " + r.status).c_str());

@@ -7,7 +7,7 @@
 
 #include <fmt/format.h>
 
-#include "ismc/io/errors.hpp"
+#include "ismc/core/errors.hpp"
 
 namespace ismc::app {
 

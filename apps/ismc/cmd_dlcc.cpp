@@ -17,7 +17,8 @@
 #include "cli_util.hpp"
 #include "commands.hpp"
 #include "ismc/analysis/dlcc.hpp"
-#include "ismc/io/errors.hpp"
+#include "ismc/control/registry.hpp"
+#include "ismc/core/errors.hpp"
 #include "ismc/io/scenario.hpp"
 #include "ismc/io/trajectory_csv.hpp"
 
@@ -43,14 +44,18 @@ struct DlccArgs {
   bool table = false;
 };
 
-constexpr ControllerType kLaws[] = {ControllerType::smc, ControllerType::bl_smc, ControllerType::ismc,
-                                    ControllerType::ctc, ControllerType::pd};
+/// The registry's keywords (control/registry.hpp), "smc, bl_smc, ...".
+std::string law_keywords() {
+  std::string out;
+  for (const LawInfo& l : kLaws) out.append(out.empty() ? "" : ", ").append(l.keyword);
+  return out;
+}
 
+/// A law of the registry by its keyword.
 ControllerType parse_law(const std::string& option, const std::string& text) {
-  for (ControllerType t : kLaws)
-    if (text == to_string(t)) return t;
-  throw InputError(ErrorKind::usage,
-                   fmt::format("{}: expected one of smc, bl_smc, ismc, ctc, pd, found '{}'", option, text));
+  for (const LawInfo& l : kLaws)
+    if (text == l.keyword) return l.type;
+  throw InputError(ErrorKind::usage, fmt::format("{}: expected one of {}, found '{}'", option, law_keywords(), text));
 }
 
 std::vector<ControllerType> parse_laws(const std::string& text) {
@@ -366,7 +371,7 @@ void register_dlcc(CLI::App& app) {
   cmd->add_option("--criterion", a->criterion,
                   "ptp (final tool error, Fig. 4a) or tracking (torque bounds and path error, Fig. 4b); default: ptp "
                   "for a joint/ptp trajectory, tracking for a Cartesian path");
-  cmd->add_option("--controller", a->controller, "smc, bl_smc, ismc, ctc or pd instead of the scenario's law");
+  cmd->add_option("--controller", a->controller, "a law (" + law_keywords() + ") instead of the scenario's");
   cmd->add_option("--bound", a->bound, "error bound in metres (default 0.02 for ptp, 0.010 for tracking)");
   cmd->add_option("--step", a->step, "coarse scan step (kg)")->capture_default_str();
   cmd->add_option("--tolerance", a->tolerance, "width of the final bracket (kg)")->capture_default_str();

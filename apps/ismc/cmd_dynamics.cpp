@@ -9,7 +9,7 @@
 #include "ismc/dynamics/bias.hpp"
 #include "ismc/dynamics/mass_matrix.hpp"
 #include "ismc/dynamics/rnea.hpp"
-#include "ismc/io/errors.hpp"
+#include "ismc/core/errors.hpp"
 #include "ismc/io/model_file.hpp"
 #include "ismc/kinematics/jacobian.hpp"
 #include "ismc/model/dispatch.hpp"

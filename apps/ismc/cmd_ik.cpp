@@ -6,7 +6,7 @@
 
 #include "cli_util.hpp"
 #include "commands.hpp"
-#include "ismc/io/errors.hpp"
+#include "ismc/core/errors.hpp"
 #include "ismc/io/model_file.hpp"
 #include "ismc/kinematics/inverse_kinematics.hpp"
 #include "ismc/model/dispatch.hpp"

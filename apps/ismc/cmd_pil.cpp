@@ -11,7 +11,7 @@
 
 #include "cli_util.hpp"
 #include "commands.hpp"
-#include "ismc/io/errors.hpp"
+#include "ismc/core/errors.hpp"
 #include "ismc/io/scenario.hpp"
 #include "ismc/io/trajectory_csv.hpp"
 #include "ismc/pil/pil.hpp"
@@ -56,7 +56,9 @@ void run(const PilArgs& a) {
                                                     ec ? ec.message() : std::string("not a folder")));
   const std::string csv = sc.trajectory_csv ? (std::filesystem::path(dir) / "trajectory.csv").string() : std::string();
   const std::string summary = (std::filesystem::path(dir) / "summary.json").string();
-  const PilResult r = run_pil(sc, o, csv);
+  Trace trace;
+  const PilResult r = run_pil(sc, o, csv.empty() ? nullptr : &trace);
+  if (!csv.empty()) write_trajectory_csv(csv, trace);
   nlohmann::json j = pil_summary_json(sc, r);
   j["output"] = {{"dir", dir}, {"summary", summary}};
   j["output"]["trajectory_csv"] = csv.empty() ? nlohmann::json(nullptr) : nlohmann::json(csv);

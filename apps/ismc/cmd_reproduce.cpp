@@ -10,7 +10,7 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
-#include "ismc/io/errors.hpp"
+#include "ismc/core/errors.hpp"
 #include "ismc/io/report.hpp"
 
 namespace ismc::app {

@@ -11,7 +11,7 @@
 
 #include "cli_util.hpp"
 #include "commands.hpp"
-#include "ismc/io/errors.hpp"
+#include "ismc/core/errors.hpp"
 #include "ismc/io/scenario.hpp"
 #include "ismc/io/trajectory_csv.hpp"
 
@@ -50,7 +50,9 @@ void run_simulate(const SimulateArgs& a) {
                                                     ec ? ec.message() : std::string("not a folder")));
   const std::string csv = sc.trajectory_csv ? (std::filesystem::path(dir) / "trajectory.csv").string() : std::string();
   const std::string summary = (std::filesystem::path(dir) / "summary.json").string();
-  const ScenarioResult r = run_scenario(sc, csv);
+  Trace trace;
+  const ScenarioResult r = run_scenario(sc, csv.empty() ? nullptr : &trace);
+  if (!csv.empty()) write_trajectory_csv(csv, trace);
   nlohmann::json j = summary_json(sc, r);
   j["output"] = {{"dir", dir}, {"summary", summary}};
   j["output"]["trajectory_csv"] = csv.empty() ? nlohmann::json(nullptr) : nlohmann::json(csv);

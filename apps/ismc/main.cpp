@@ -5,7 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
-#include "ismc/io/errors.hpp"
+#include "ismc/core/errors.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"ismc: improved sliding mode control of serial manipulators (Korayem et al., 2017)"};

@@ -1,5 +1,5 @@
 // The DLCC search of Section 4 / Fig. 4 (analysis/dlcc.hpp, docs/dlcc.md): criteria evaluated on the
-// per-sample record of run_scenario(), a coarse scan and a P-section of the bracket on a pool of threads.
+// per-sample trace of run_scenario(), a coarse scan and a P-section of the bracket on a pool of threads.
 #include "ismc/analysis/dlcc.hpp"
 
 #include <algorithm>
@@ -16,13 +16,11 @@
 
 #include <fmt/format.h>
 
-#include "ismc/control/boundary_layer_smc.hpp"
-#include "ismc/control/computed_torque.hpp"
-#include "ismc/control/ismc.hpp"
 #include "ismc/control/params.hpp"
-#include "ismc/control/pd_gravity.hpp"
-#include "ismc/control/smc.hpp"
-#include "ismc/io/errors.hpp"
+#include "ismc/control/registry.hpp"
+#include "ismc/core/errors.hpp"
+#include "ismc/run/run.hpp"
+#include "ismc/sim/actuator.hpp"
 
 namespace ismc {
 
@@ -101,85 +99,115 @@ void window_of(const Scenario& sc, const DlccOptions& o, double& start, double& 
   end = std::min(o.window_end_s, run_end);
 }
 
-/// Applies the criterion to a finished run (its per-sample record, Scenario::record_criteria).
-DlccTrial judge(const Scenario& sc, const ScenarioResult& r, double mass, const DlccOptions& o) {
-  DlccTrial t;
-  t.mass_kg = mass;
-  t.status = r.status;
-  t.run_end_s = r.duration_s;
-  t.max_abs_torque = r.max_abs_torque;
+/// The per-sample criteria of a run, from its trace: the tool error |p(q) - p_des| (m) and, per joint, +1 if
+/// the command was at or above the eq. (4.1) upper bound at the plant's speed, -1 at or below the lower one, 0
+/// inside (the test of Metrics::saturated_fraction).
+struct Criteria {
+  std::vector<double> ee_error;
+  std::vector<signed char> bound;  ///< row-major [sample][joint]
+};
+
+void criteria_of(const Scenario& sc, const Trace& tr, Criteria& c) {
   const int n = sc.dof();
-  const double T = sc.period_s;
-  const long recorded = static_cast<long>(r.ee_error_trace.size());
-  if (r.bound_trace.size() != static_cast<std::size_t>(recorded) * static_cast<std::size_t>(n))
-    throw std::logic_error("dlcc: the run did not record the criteria (Scenario::record_criteria)");
-  double ws = 0.0, we = 0.0;
-  window_of(sc, o, ws, we);
-  // Sample k is at t = k T (sim/simulator.hpp).
-  long k0 = static_cast<long>(std::ceil(ws / T - 1e-9));
-  const long k_end = static_cast<long>(std::floor(we / T + 1e-9));  // last sample of the window
-  const long k1 = std::min(k_end, recorded - 1);                       // last one the run reached
-  t.window_start_s = static_cast<double>(k0) * T;
-  t.window_end_s = static_cast<double>(k_end) * T;
-  const auto bound_at = [&](long k, int j) { return r.bound_trace[static_cast<std::size_t>(k * n + j)]; };
-
-  const bool tracking = o.criterion == DlccCriterion::tracking;
-  if (tracking && o.from_path_start) {
-    long k = k0;
-    double closest = kInf;
-    while (k <= k1 && !(r.ee_error_trace[static_cast<std::size_t>(k)] <= o.bound_m)) {
-      closest = std::min(closest, r.ee_error_trace[static_cast<std::size_t>(k)]);
-      ++k;
+  const std::size_t rows = tr.rows();
+  c.ee_error.resize(rows);
+  c.bound.resize(rows * static_cast<std::size_t>(n));
+  const auto col = [&](const std::string& name) { return tr.column(name); };
+  const std::span<const double> ex = col("ee_x"), ey = col("ee_y"), ez = col("ee_z"), dx = col("ee_x_des"),
+                                dy = col("ee_y_des"), dz = col("ee_z_des");
+  for (std::size_t k = 0; k < rows; ++k)
+    c.ee_error[k] = (Vec3<double>(ex[k], ey[k], ez[k]) - Vec3<double>(dx[k], dy[k], dz[k])).norm();
+  for (int i = 0; i < n; ++i) {
+    const std::span<const double> qd = col(fmt::format("qd{}", i + 1)), u = col(fmt::format("ucmd{}", i + 1));
+    const LinkParams<double>& link = sc.robot.links[static_cast<std::size_t>(i)];
+    for (std::size_t k = 0; k < rows; ++k) {
+      const TorqueBounds<double> b = motor_bounds(link, qd[k]);
+      c.bound[k * static_cast<std::size_t>(n) + static_cast<std::size_t>(i)] =
+          u[k] >= b.upper ? 1 : (u[k] <= b.lower ? -1 : 0);
     }
-    if (k > k1) {
-      t.window_start_s = std::numeric_limits<double>::quiet_NaN();  // never opened
-      if (r.ok) {
-        t.constraint = DlccConstraint::off_path;
-        t.time_s = t.window_end_s;
-        t.value = closest;
-        t.limit = o.bound_m;
-      } else {
-        t.constraint = DlccConstraint::run_stopped;
-        t.time_s = r.fail_time_s;
-        t.joint = joint_of(r.fail_quantity);
-        t.value = std::numeric_limits<double>::quiet_NaN();
-        t.limit = std::numeric_limits<double>::quiet_NaN();
-      }
-      return t;
-    }
-    k0 = k;
-    t.window_start_s = static_cast<double>(k0) * T;
   }
+}
 
-  // Statistics of the window (over the samples the run reached).
-  std::vector<long> at_bound(static_cast<std::size_t>(n), 0), at_upper(static_cast<std::size_t>(n), 0);
+/// The samples a trial is judged over: k0 .. k1 (the last one the run reached), k_end the window's last.
+struct WindowSamples {
+  long k0 = 0, k1 = -1, k_end = -1, recorded = 0;
+};
+
+/// The trial stops at the run's failure (the run ended before the criterion could be judged).
+DlccTrial& stopped(DlccTrial& t, const ScenarioResult& r) {
+  t.constraint = DlccConstraint::run_stopped;
+  t.time_s = r.fail_time_s;
+  t.joint = joint_of(r.fail_quantity);
+  t.value = std::numeric_limits<double>::quiet_NaN();
+  t.limit = std::numeric_limits<double>::quiet_NaN();
+  return t;
+}
+
+/// Tracking from the path start: opens the window at the first sample within the bound of the path. False
+/// (and t judged: off_path, or run_stopped) if the tool never gets there.
+bool open_at_path(const ScenarioResult& r, const Criteria& crit, const DlccOptions& o, double T, WindowSamples& w,
+                  DlccTrial& t) {
+  long k = w.k0;
+  double closest = kInf;
+  while (k <= w.k1 && !(crit.ee_error[static_cast<std::size_t>(k)] <= o.bound_m)) {
+    closest = std::min(closest, crit.ee_error[static_cast<std::size_t>(k)]);
+    ++k;
+  }
+  if (k > w.k1) {
+    t.window_start_s = std::numeric_limits<double>::quiet_NaN();  // never opened
+    if (!r.ok) {
+      stopped(t, r);
+      return false;
+    }
+    t.constraint = DlccConstraint::off_path;
+    t.time_s = t.window_end_s;
+    t.value = closest;
+    t.limit = o.bound_m;
+    return false;
+  }
+  w.k0 = k;
+  t.window_start_s = static_cast<double>(w.k0) * T;
+  return true;
+}
+
+/// First violations inside the window, for the tracking verdict.
+struct WindowEvents {
   long first_path_k = -1, first_bound_k = -1;
+};
+
+/// Statistics of the window over the samples the run reached: the largest path error, the first sample
+/// beyond the bound, the first and the most frequent eq. (4.1) bound touch, the final error.
+WindowEvents window_statistics(const Criteria& crit, int n, const DlccOptions& o, double T, const WindowSamples& w,
+                               DlccTrial& t) {
+  const auto bound_at = [&](long k, int j) { return crit.bound[static_cast<std::size_t>(k * n + j)]; };
+  WindowEvents ev;
+  std::vector<long> at_bound(static_cast<std::size_t>(n), 0), at_upper(static_cast<std::size_t>(n), 0);
   int first_bound_j = -1;
-  for (long k = k0; k <= k1; ++k) {
-    const double raw = r.ee_error_trace[static_cast<std::size_t>(k)];
+  for (long k = w.k0; k <= w.k1; ++k) {
+    const double raw = crit.ee_error[static_cast<std::size_t>(k)];
     const double e = std::isfinite(raw) ? raw : kInf;
     if (e > t.max_path_error_m) {
       t.max_path_error_m = e;
       t.max_path_error_time_s = static_cast<double>(k) * T;
     }
-    if (first_path_k < 0 && !(e <= o.bound_m)) first_path_k = k;
+    if (ev.first_path_k < 0 && !(e <= o.bound_m)) ev.first_path_k = k;
     for (int j = 0; j < n; ++j) {
       const signed char b = bound_at(k, j);
       if (b == 0) continue;
       ++at_bound[static_cast<std::size_t>(j)];
       if (b > 0) ++at_upper[static_cast<std::size_t>(j)];
-      if (first_bound_k < 0) {
-        first_bound_k = k;
+      if (ev.first_bound_k < 0) {
+        ev.first_bound_k = k;
         first_bound_j = j;
       }
     }
   }
-  if (first_bound_k >= 0) {
+  if (ev.first_bound_k >= 0) {
     t.first_bound_joint = first_bound_j + 1;
-    t.first_bound_time_s = static_cast<double>(first_bound_k) * T;
-    t.first_bound_upper = bound_at(first_bound_k, first_bound_j) > 0;
+    t.first_bound_time_s = static_cast<double>(ev.first_bound_k) * T;
+    t.first_bound_upper = bound_at(ev.first_bound_k, first_bound_j) > 0;
   }
-  const long window_samples = std::max(1L, k1 - k0 + 1);
+  const long window_samples = std::max(1L, w.k1 - w.k0 + 1);
   for (int j = 0; j < n; ++j) {
     const long c = at_bound[static_cast<std::size_t>(j)];
     if (c > 0 && (t.most_saturated_joint == 0 || c > at_bound[static_cast<std::size_t>(t.most_saturated_joint - 1)])) {
@@ -188,50 +216,41 @@ DlccTrial judge(const Scenario& sc, const ScenarioResult& r, double mass, const 
       t.most_saturated_upper = 2 * at_upper[static_cast<std::size_t>(j)] > c;
     }
   }
-  if (k1 >= 0 && k1 >= k0) t.final_ee_error_m = r.ee_error_trace[static_cast<std::size_t>(k1)];
+  if (w.k1 >= 0 && w.k1 >= w.k0) t.final_ee_error_m = crit.ee_error[static_cast<std::size_t>(w.k1)];
+  return ev;
+}
 
-  if (tracking) {
-    // The earlier violation binds; at the same sample the torque bound is named (it is the cause).
-    const bool torque = first_bound_k >= 0 && (first_path_k < 0 || first_bound_k <= first_path_k);
-    if (torque) {
-      t.constraint = DlccConstraint::torque_bound;
-      t.joint = t.first_bound_joint;
-      t.time_s = t.first_bound_time_s;
-      t.bound = t.first_bound_upper ? "upper" : "lower";
-      // The record keeps the side, not the torque: the command and the bound are in `ismc simulate`'s trace.
-      t.value = std::numeric_limits<double>::quiet_NaN();
-      t.limit = std::numeric_limits<double>::quiet_NaN();
-      return t;
-    }
-    if (first_path_k >= 0) {
-      t.constraint = DlccConstraint::path_error;
-      t.time_s = static_cast<double>(first_path_k) * T;
-      t.value = r.ee_error_trace[static_cast<std::size_t>(first_path_k)];
-      t.limit = o.bound_m;
-      return t;
-    }
-    if (!r.ok && recorded - 1 < k_end) {
-      t.constraint = DlccConstraint::run_stopped;
-      t.time_s = r.fail_time_s;
-      t.joint = joint_of(r.fail_quantity);
-      t.value = std::numeric_limits<double>::quiet_NaN();
-      t.limit = std::numeric_limits<double>::quiet_NaN();
-      return t;
-    }
-    t.pass = true;
-    return t;
-  }
-
-  // ptp: the tool error at the end of the window.
-  if (recorded - 1 < k_end) {
-    t.constraint = DlccConstraint::run_stopped;
-    t.time_s = r.fail_time_s;
-    t.joint = joint_of(r.fail_quantity);
+/// Tracking (Fig. 4b): the earlier violation binds; at the same sample the torque bound is named (the cause).
+DlccTrial& judge_tracking(const ScenarioResult& r, const Criteria& crit, const DlccOptions& o, double T,
+                          const WindowSamples& w, const WindowEvents& ev, DlccTrial& t) {
+  const bool torque = ev.first_bound_k >= 0 && (ev.first_path_k < 0 || ev.first_bound_k <= ev.first_path_k);
+  if (torque) {
+    t.constraint = DlccConstraint::torque_bound;
+    t.joint = t.first_bound_joint;
+    t.time_s = t.first_bound_time_s;
+    t.bound = t.first_bound_upper ? "upper" : "lower";
+    // The record keeps the side, not the torque: the command and the bound are in `ismc simulate`'s trace.
     t.value = std::numeric_limits<double>::quiet_NaN();
     t.limit = std::numeric_limits<double>::quiet_NaN();
     return t;
   }
-  t.final_ee_error_m = r.ee_error_trace[static_cast<std::size_t>(k_end)];
+  if (ev.first_path_k >= 0) {
+    t.constraint = DlccConstraint::path_error;
+    t.time_s = static_cast<double>(ev.first_path_k) * T;
+    t.value = crit.ee_error[static_cast<std::size_t>(ev.first_path_k)];
+    t.limit = o.bound_m;
+    return t;
+  }
+  if (!r.ok && w.recorded - 1 < w.k_end) return stopped(t, r);
+  t.pass = true;
+  return t;
+}
+
+/// Point to point (Fig. 4a): the tool error at the end of the window.
+DlccTrial& judge_ptp(const ScenarioResult& r, const Criteria& crit, const DlccOptions& o, const WindowSamples& w,
+                     DlccTrial& t) {
+  if (w.recorded - 1 < w.k_end) return stopped(t, r);
+  t.final_ee_error_m = crit.ee_error[static_cast<std::size_t>(w.k_end)];
   if (t.final_ee_error_m <= o.bound_m) {
     t.pass = true;
     return t;
@@ -245,12 +264,43 @@ DlccTrial judge(const Scenario& sc, const ScenarioResult& r, double mass, const 
   return t;
 }
 
-/// One run on a scenario the caller owns (a worker's copy): only the plant's payload mass changes.
-DlccTrial evaluate_owned(Scenario& sc, double mass, const DlccOptions& o) {
-  sc.robot.payload.mass = mass;
-  sc.record_criteria = true;
-  const ScenarioResult r = run_scenario(sc);
-  return judge(sc, r, mass, o);
+/// Applies the criterion to a finished run (its per-sample criteria).
+DlccTrial judge(const Scenario& sc, const ScenarioResult& r, const Criteria& crit, double mass, const DlccOptions& o) {
+  DlccTrial t;
+  t.mass_kg = mass;
+  t.status = r.status;
+  t.run_end_s = r.duration_s;
+  t.max_abs_torque = r.max_abs_torque;
+  const double T = sc.period_s;
+  double ws = 0.0, we = 0.0;
+  window_of(sc, o, ws, we);
+  // Sample k is at t = k T (sim/closed_loop.hpp).
+  WindowSamples w;
+  w.recorded = static_cast<long>(crit.ee_error.size());
+  w.k0 = static_cast<long>(std::ceil(ws / T - 1e-9));
+  w.k_end = static_cast<long>(std::floor(we / T + 1e-9));  // last sample of the window
+  w.k1 = std::min(w.k_end, w.recorded - 1);                 // last one the run reached
+  t.window_start_s = static_cast<double>(w.k0) * T;
+  t.window_end_s = static_cast<double>(w.k_end) * T;
+  const bool tracking = o.criterion == DlccCriterion::tracking;
+  if (tracking && o.from_path_start && !open_at_path(r, crit, o, T, w, t)) return t;
+  const WindowEvents ev = window_statistics(crit, sc.dof(), o, T, w, t);
+  return tracking ? judge_tracking(r, crit, o, T, w, ev, t) : judge_ptp(r, crit, o, w, t);
+}
+
+/// What one worker of a search owns: its copy of the scenario (only the plant's payload mass changes), the
+/// trace and the criteria of its runs (storage reused from run to run).
+struct Worker {
+  Scenario scenario;
+  Trace trace;
+  Criteria criteria;
+};
+
+DlccTrial evaluate_owned(Worker& w, double mass, const DlccOptions& o) {
+  w.scenario.robot.payload.mass = mass;
+  const ScenarioResult r = run_scenario(w.scenario, &w.trace);
+  criteria_of(w.scenario, w.trace, w.criteria);
+  return judge(w.scenario, r, w.criteria, mass, o);
 }
 
 /// Runs the evaluations of a search on a pool of threads. Worker w calls evaluate(w, mass) only from its own
@@ -342,8 +392,8 @@ int thread_count(const DlccOptions& o) {
 }  // namespace
 
 DlccTrial evaluate_payload(const Scenario& scenario, double mass_kg, const DlccOptions& options) {
-  Scenario sc = scenario;
-  return evaluate_owned(sc, mass_kg, options);
+  Worker w{scenario, {}, {}};
+  return evaluate_owned(w, mass_kg, options);
 }
 
 DlccResult search_dlcc(const DlccOptions& o, const DlccEvaluator& evaluate, const DlccProgressFn& progress) {
@@ -435,7 +485,7 @@ DlccResult find_dlcc(const Scenario& scenario, const DlccOptions& o, const DlccP
     throw InputError(ErrorKind::usage,
                      fmt::format("window: expected a start before the end of the run ({} s), found {} s", we, ws));
   // One scenario copy per worker: run_scenario builds its own model, controller and data from it.
-  std::vector<Scenario> copies(static_cast<std::size_t>(thread_count(o)), scenario);
+  std::vector<Worker> copies(static_cast<std::size_t>(thread_count(o)), Worker{scenario, {}, {}});
   const DlccEvaluator evaluate = [&](int worker, double mass) {
     return evaluate_owned(copies[static_cast<std::size_t>(worker)], mass, o);
   };
@@ -449,15 +499,9 @@ DlccResult find_dlcc(const Scenario& scenario, const DlccOptions& o, const DlccP
 
 namespace {
 
+/// Calls f(Params{}) with the parameter struct of law t.
 template <typename F> decltype(auto) with_params_type(ControllerType t, F&& f) {
-  switch (t) {
-    case ControllerType::pd: return f(PdGravityParams<double, 1>{});
-    case ControllerType::ctc: return f(ComputedTorqueParams<double, 1>{});
-    case ControllerType::smc: return f(SmcParams<double, 1>{});
-    case ControllerType::bl_smc: return f(BoundaryLayerSmcParams<double, 1>{});
-    case ControllerType::ismc: break;
-  }
-  return f(IsmcParams<double, 1>{});
+  return visit_law(t, [&](auto law) { return f(typename decltype(law)::template params<double, 1>{}); });
 }
 
 /// Unit of a parameter of a law, or null if the law has no parameter of that name.

@@ -10,7 +10,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "ismc/io/errors.hpp"
+#include "ismc/core/errors.hpp"
 #include "ismc/io/yaml_util.hpp"
 #include "ismc/model/builtin.hpp"
 #include "ismc/model/dispatch.hpp"

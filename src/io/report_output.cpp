@@ -13,7 +13,7 @@
 
 #include <fmt/format.h>
 
-#include "ismc/io/errors.hpp"
+#include "ismc/core/errors.hpp"
 #include "ismc/io/report.hpp"
 
 namespace ismc::report {

@@ -1,8 +1,9 @@
 // Scenario files: reading and validation (docs/scenario-format.md); the reference is built by
-// scenario_reference.cpp, the run by scenario_run*.cpp.
+// scenario_reference.cpp.
 #include "ismc/io/scenario.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -12,13 +13,10 @@
 #include <variant>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
-#include "ismc/control/boundary_layer_smc.hpp"
-#include "ismc/control/computed_torque.hpp"
-#include "ismc/control/ismc.hpp"
-#include "ismc/control/pd_gravity.hpp"
-#include "ismc/control/smc.hpp"
-#include "ismc/io/errors.hpp"
+#include "ismc/control/registry.hpp"
+#include "ismc/core/errors.hpp"
 #include "ismc/io/model_file.hpp"
 #include "ismc/io/yaml_util.hpp"
 #include "ismc/model/builtin.hpp"
@@ -27,17 +25,6 @@
 #include "scenario_internal.hpp"
 
 namespace ismc {
-
-const char* to_string(ControllerType t) noexcept {
-  switch (t) {
-    case ControllerType::pd: return "pd";
-    case ControllerType::ctc: return "ctc";
-    case ControllerType::smc: return "smc";
-    case ControllerType::bl_smc: return "bl_smc";
-    case ControllerType::ismc: return "ismc";
-  }
-  return "unknown";
-}
 
 long Scenario::expected_samples() const noexcept {
   return static_cast<long>(std::ceil(duration_s / period_s - 1e-9)) + 1;
@@ -299,127 +286,166 @@ void read_diff_ik(const Node& node, double period, TrajSpec& t) {
   if (node.present()) t.dik_field = node.field();
 }
 
-TrajSpec read_trajectory(const Node& node, const RobotDescription& robot, double period) {
-  const Field& section = node.require("a mapping with the trajectory's type and its settings");
-  const int n = robot.dof();
-  const Node type_node = node.child("type");
-  const std::string type = type_node.require("one of joint_quintic, ptp, cartesian_polynomial, line, circle")
-                               .choice({"joint_quintic", "ptp", "cartesian_polynomial", "line", "circle"});
-  TrajSpec t(section);
-  t.type = type;
-  const std::vector<std::string> common = {"type", "initial_q", "initial_qd"};
-  const std::vector<std::string> cart = {"start_q", "ik_seed", "ik_seed_azimuth", "diff_ik"};
-  const auto with = [&](std::vector<std::string> a, const std::vector<std::string>& b) {
-    a.insert(a.end(), b.begin(), b.end());
-    return a;
-  };
-  const std::string what = fmt::format("a mapping of {} settings", type);
-  const auto duration = [&](const Node& d, std::optional<double> fallback) {
+/// Reads one trajectory section into a TrajSpec: the keys every type shares, then one method per type.
+class TrajectoryReader {
+ public:
+  TrajectoryReader(const Node& node, const RobotDescription& robot, double period, const Field& section,
+                   const std::string& type)
+      : node_(node), robot_(robot), period_(period), n_(robot.dof()), t_(section),
+        what_(fmt::format("a mapping of {} settings", type)) {
+    t_.type = type;
+  }
+
+  TrajSpec read() {
+    const std::string& type = t_.type;
+    if (type == "joint_quintic") {
+      joint_quintic();
+    } else if (type == "ptp") {
+      ptp();
+    } else if (type == "cartesian_polynomial") {
+      polynomial();
+    } else if (type == "line") {
+      line();
+    } else {
+      circle();
+    }
+    if (t_.ik_seed.size() == 0) t_.ik_seed = Eigen::VectorXd::Zero(n_);
+    return t_;
+  }
+
+ private:
+  /// The allowed keys: the shared ones, the type's, and the Cartesian start's for a Cartesian path.
+  void keys(const std::vector<std::string>& own, bool cartesian) const {
+    std::vector<std::string> k = {"type", "initial_q", "initial_qd"};
+    k.insert(k.end(), own.begin(), own.end());
+    if (cartesian) k.insert(k.end(), {"start_q", "ik_seed", "ik_seed_azimuth", "diff_ik"});
+    node_.keys(k, what_);
+  }
+  double duration(const Node& d, std::optional<double> fallback) const {
     if (!d.present() && fallback) return *fallback;
     return d.require("the motion's duration (s)").positive("s");
-  };
-  const auto read_cartesian_start = [&]() {
-    if (const Node s = node.child("start_q"); s.present()) {
-      t.start_q = joint_angles(s.field(), robot);
-      t.start_q_field = s.field();
+  }
+  /// The settings of a Cartesian path's joint start: the IK seed, start_q, differential IK.
+  void cartesian_start() {
+    if (const Node s = node_.child("ik_seed"); s.present()) {
+      t_.ik_seed = joint_angles(s.field(), robot_);
+      t_.seed_given = true;
     }
-    read_diff_ik(node.child("diff_ik"), period, t);
-  };
-  const auto read_seed = [&]() {
-    if (const Node s = node.child("ik_seed"); s.present()) {
-      t.ik_seed = joint_angles(s.field(), robot);
-      t.seed_given = true;
+    t_.seed_azimuth = bool_or(node_.child("ik_seed_azimuth"), false);
+    if (const Node s = node_.child("start_q"); s.present()) {
+      t_.start_q = joint_angles(s.field(), robot_);
+      t_.start_q_field = s.field();
     }
-    t.seed_azimuth = bool_or(node.child("ik_seed_azimuth"), false);
-  };
+    read_diff_ik(node_.child("diff_ik"), period_, t_);
+  }
 
-  if (type == "joint_quintic") {
-    t.kind = TrajKind::joint_quintic;
-    node.keys(with(common, {"q_start", "q_end", "duration"}), what);
-    const Node qs = node.child("q_start");
-    const Node q0 = qs.present() ? qs : node.child("initial_q");
-    t.q_start = joint_angles(q0.present() ? q0.field() : qs.require(fmt::format("a list of {} angles (rad)", n)), robot);
-    t.q_end = joint_angles(node.child("q_end").require(fmt::format("a list of {} angles (rad)", n)), robot);
-    t.duration = duration(node.child("duration"), std::nullopt);
-  } else if (type == "ptp") {
-    t.kind = TrajKind::ptp;
-    node.keys(with(with(common, {"from", "to", "duration", "interpolation"}), cart), what);
-    t.from = paper::ptp_point_a<double>();
-    t.to = paper::ptp_point_b<double>();
-    if (const Node f = node.child("from"); f.present()) {
-      t.from = point(f.field());
-      t.from_field = f.field();
+  void joint_quintic() {
+    t_.kind = TrajKind::joint_quintic;
+    keys({"q_start", "q_end", "duration"}, false);
+    const Node qs = node_.child("q_start");
+    const Node q0 = qs.present() ? qs : node_.child("initial_q");
+    t_.q_start =
+        joint_angles(q0.present() ? q0.field() : qs.require(fmt::format("a list of {} angles (rad)", n_)), robot_);
+    t_.q_end = joint_angles(node_.child("q_end").require(fmt::format("a list of {} angles (rad)", n_)), robot_);
+    t_.duration = duration(node_.child("duration"), std::nullopt);
+  }
+
+  void ptp() {
+    t_.kind = TrajKind::ptp;
+    keys({"from", "to", "duration", "interpolation"}, true);
+    t_.from = paper::ptp_point_a<double>();
+    t_.to = paper::ptp_point_b<double>();
+    if (const Node f = node_.child("from"); f.present()) {
+      t_.from = point(f.field());
+      t_.from_field = f.field();
     }
-    if (const Node f = node.child("to"); f.present()) {
-      t.to = point(f.field());
-      t.to_field = f.field();
+    if (const Node f = node_.child("to"); f.present()) {
+      t_.to = point(f.field());
+      t_.to_field = f.field();
     }
-    t.duration = duration(node.child("duration"), paper::ptp_duration_s<double>);
-    if (const Node i = node.child("interpolation"); i.present()) t.ptp_line = i.field().choice({"joint", "line"}) == "line";
-    read_seed();
-    read_cartesian_start();
-    if (t.start_q && !t.ptp_line)
-      t.start_q_field->fail("no start_q with interpolation: joint (the start is IK of 'from')", "start_q");
-  } else if (type == "cartesian_polynomial") {
-    t.kind = TrajKind::polynomial;
-    node.keys(with(with(common, {"coefficients", "duration", "paper_6r_tracking"}), cart), what);
-    t.paper_tracking = bool_or(node.child("paper_6r_tracking"), false);
-    const Node c = node.child("coefficients");
-    const Node d = node.child("duration");
-    if (t.paper_tracking) {
+    t_.duration = duration(node_.child("duration"), paper::ptp_duration_s<double>);
+    if (const Node i = node_.child("interpolation"); i.present())
+      t_.ptp_line = i.field().choice({"joint", "line"}) == "line";
+    cartesian_start();
+    if (t_.start_q && !t_.ptp_line)
+      t_.start_q_field->fail("no start_q with interpolation: joint (the start is IK of 'from')", "start_q");
+  }
+
+  void polynomial() {
+    t_.kind = TrajKind::polynomial;
+    keys({"coefficients", "duration", "paper_6r_tracking"}, true);
+    t_.paper_tracking = bool_or(node_.child("paper_6r_tracking"), false);
+    const Node c = node_.child("coefficients");
+    const Node d = node_.child("duration");
+    if (t_.paper_tracking) {
       if (c.present()) c.field().fail("no coefficients with paper_6r_tracking: true", "coefficients");
       const PolynomialPath<double> p = paper::tracking_path<double>();
-      t.coefficients = p.coefficients();
-      t.duration = d.present() ? d.field().positive("s") : p.duration();
+      t_.coefficients = p.coefficients();
+      t_.duration = d.present() ? d.field().positive("s") : p.duration();
     } else {
       c.keys({"x", "y", "z"}, "a mapping of x, y, z coefficient lists (ascending powers of t, SI units)");
       const char* axes[3] = {"x", "y", "z"};
       for (std::size_t j = 0; j < 3; ++j) {
         const Node a = c.child(axes[j]);
-        const Field& f = a.require(fmt::format("a list of 1 to {} coefficients", PolynomialPath<double>::kMaxDegree + 1));
+        const Field& f =
+            a.require(fmt::format("a list of 1 to {} coefficients", PolynomialPath<double>::kMaxDegree + 1));
         const std::vector<Field> el =
             f.elements(1, PolynomialPath<double>::kMaxDegree + 1, "coefficients (ascending powers of t)");
-        for (std::size_t k = 0; k < el.size(); ++k) t.coefficients[j][k] = el[k].number();
+        for (std::size_t k = 0; k < el.size(); ++k) t_.coefficients[j][k] = el[k].number();
       }
-      t.duration = duration(d, std::nullopt);
+      t_.duration = duration(d, std::nullopt);
     }
-    read_seed();
-    read_cartesian_start();
-  } else if (type == "line") {
-    t.kind = TrajKind::line;
-    node.keys(with(with(common, {"from", "to", "duration"}), cart), what);
-    const Node f = node.child("from"), g = node.child("to");
-    t.from = point(f.require("a point [x, y, z] (m)"));
-    t.to = point(g.require("a point [x, y, z] (m)"));
-    t.from_field = f.field();
-    t.to_field = g.field();
-    t.duration = duration(node.child("duration"), std::nullopt);
-    read_seed();
-    read_cartesian_start();
-  } else {
-    t.kind = TrajKind::circle;
-    node.keys(with(with(common, {"centre", "radius", "normal", "start_angle", "period", "ramp", "stop"}), cart), what);
-    CircleParams<double>& c = t.circle;
-    c.centre = point(node.child("centre").require("the centre [x, y, z] (m)"));
-    c.radius = node.child("radius").require("the radius (m)").positive("m");
-    if (const Node nn = node.child("normal"); nn.present()) {
+    cartesian_start();
+  }
+
+  void line() {
+    t_.kind = TrajKind::line;
+    keys({"from", "to", "duration"}, true);
+    const Node f = node_.child("from"), g = node_.child("to");
+    t_.from = point(f.require("a point [x, y, z] (m)"));
+    t_.to = point(g.require("a point [x, y, z] (m)"));
+    t_.from_field = f.field();
+    t_.to_field = g.field();
+    t_.duration = duration(node_.child("duration"), std::nullopt);
+    cartesian_start();
+  }
+
+  void circle() {
+    t_.kind = TrajKind::circle;
+    keys({"centre", "radius", "normal", "start_angle", "period", "ramp", "stop"}, true);
+    CircleParams<double>& c = t_.circle;
+    c.centre = point(node_.child("centre").require("the centre [x, y, z] (m)"));
+    c.radius = node_.child("radius").require("the radius (m)").positive("m");
+    if (const Node nn = node_.child("normal"); nn.present()) {
       c.normal = point(nn.field());
       if (!(c.normal.norm() > 0.0)) nn.field().fail("a non-zero normal vector", "[0, 0, 0]");
     }
-    c.start_angle = number_or(node.child("start_angle"), 0.0);
-    c.period_s = node.child("period").require("the period of one revolution (s)").positive("s");
-    c.ramp_s = nonnegative_or(node.child("ramp"), 0.0, "s");
-    if (const Node st = node.child("stop"); st.present()) {
+    c.start_angle = number_or(node_.child("start_angle"), 0.0);
+    c.period_s = node_.child("period").require("the period of one revolution (s)").positive("s");
+    c.ramp_s = nonnegative_or(node_.child("ramp"), 0.0, "s");
+    if (const Node st = node_.child("stop"); st.present()) {
       c.stop_s = st.field().positive("s");
       if (!(c.stop_s >= 2.0 * c.ramp_s))
         st.field().fail(fmt::format("a stop time >= 2 ramp = {:.6g} s", 2.0 * c.ramp_s), yaml::format_number(c.stop_s));
-      t.duration = c.stop_s;
+      t_.duration = c.stop_s;
     }
-    read_seed();
-    read_cartesian_start();
+    cartesian_start();
   }
-  if (t.ik_seed.size() == 0) t.ik_seed = Eigen::VectorXd::Zero(n);
-  return t;
+
+  const Node& node_;
+  const RobotDescription& robot_;
+  double period_;
+  int n_;
+  TrajSpec t_;
+  std::string what_;
+};
+
+TrajSpec read_trajectory(const Node& node, const RobotDescription& robot, double period) {
+  const Field& section = node.require("a mapping with the trajectory's type and its settings");
+  const std::string type = node.child("type")
+                               .require("one of joint_quintic, ptp, cartesian_polynomial, line, circle")
+                               .choice({"joint_quintic", "ptp", "cartesian_polynomial", "line", "circle"});
+  return TrajectoryReader(node, robot, period, section, type).read();
 }
 
 // ---- the document -----------------------------------------------------------------------------------------
@@ -502,25 +528,7 @@ void read_sensors(const Node& node, int n, ScenarioSensors& s) {
   }
 }
 
-Scenario parse_root(const Field& root, const std::string& source, const std::string& base_dir,
-                    const std::vector<std::string>& overrides) {
-  Registry reg;
-  parse_overrides(overrides, reg);
-  const Node top(&reg, "", root, root);
-  top.keys({"name", "description", "plant", "controller", "trajectory", "sensors", "sim", "output"},
-           "a mapping of scenario sections (plant, controller, trajectory, sensors, sim, output)");
-  Scenario sc;
-  sc.source = source;
-  sc.name = stem_of(source);
-  if (const Node nm = top.child("name"); nm.present()) {
-    sc.name = nm.field().string();
-    bool ok = !sc.name.empty() && sc.name != "." && sc.name != "..";
-    for (char c : sc.name) ok = ok && c != '/' && c != '\\' && static_cast<unsigned char>(c) >= 0x20;
-    if (!ok) nm.field().fail("a name usable as a folder name (no '/')");
-  }
-  if (const Node d = top.child("description"); d.present()) sc.description = d.field().string();
-
-  // plant
+void read_plant(const Node& top, const std::string& base_dir, Scenario& sc) {
   const Node plant = top.child("plant");
   plant.keys({"model", "payload", "friction", "actuator_limits"}, "a mapping of plant settings");
   plant.require("a mapping with the plant's model");
@@ -532,32 +540,30 @@ Scenario parse_root(const Field& root, const std::string& source, const std::str
   sc.robot.payload = read_payload(plant.child("payload"), sc.robot.payload);
   sc.friction = bool_or(plant.child("friction"), true);
   sc.actuator_limits = bool_or(plant.child("actuator_limits"), true);
+}
 
-  // controller
+void read_controller(const Node& top, Scenario& sc) {
+  const int n = sc.robot.dof();
   const Node ctl = top.child("controller");
   ctl.require("a mapping with the controller's type and parameters");
-  const std::string type = ctl.child("type").require("one of pd, ctc, smc, bl_smc, ismc").choice({"pd", "ctc", "smc", "bl_smc", "ismc"});
-  if (type == "pd") {
-    sc.controller = ControllerType::pd;
-    read_controller_params<PdGravityParams<double, 1>>(ctl, n, sc.controller_params);
-  } else if (type == "ctc") {
-    sc.controller = ControllerType::ctc;
-    read_controller_params<ComputedTorqueParams<double, 1>>(ctl, n, sc.controller_params);
-  } else if (type == "smc") {
-    sc.controller = ControllerType::smc;
-    read_controller_params<SmcParams<double, 1>>(ctl, n, sc.controller_params);
-  } else if (type == "bl_smc") {
-    sc.controller = ControllerType::bl_smc;
-    read_controller_params<BoundaryLayerSmcParams<double, 1>>(ctl, n, sc.controller_params);
-  } else {
-    sc.controller = ControllerType::ismc;
-    read_controller_params<IsmcParams<double, 1>>(ctl, n, sc.controller_params);
-  }
+  static constexpr auto keywords = [] {
+    std::array<std::string_view, kLawCount> k{};
+    for (std::size_t i = 0; i < kLawCount; ++i) k[i] = kLaws[i].keyword;
+    return k;
+  }();
+  (void)find_law(ctl.child("type").require(fmt::format("one of {}", fmt::join(keywords, ", "))).choice(keywords),
+                 sc.controller);
+  visit_law(sc.controller, [&](auto law) {
+    read_controller_params<typename decltype(law)::template params<double, 1>>(ctl, n, sc.controller_params);
+  });
   Payload<double> none;
   none.com = sc.robot.payload.com;
   sc.nominal_payload = read_payload(ctl.child("nominal_payload"), none);
+}
 
-  // sim (before the trajectory: the reference is sampled at its period)
+/// The sim section (before the trajectory: the reference is sampled at its period); the duration if given.
+std::optional<double> read_sim(const Node& top, Scenario& sc) {
+  const int n = sc.robot.dof();
   const Node sim = top.child("sim");
   sim.keys({"period", "substep", "duration", "integrator", "rtol", "atol", "stiction_speed", "disturbance"},
            "a mapping of simulation settings");
@@ -586,6 +592,60 @@ Scenario parse_root(const Field& root, const std::string& source, const std::str
     if (const Node f = d.child("frequency"); f.present() && (sc.disturbance.frequency_hz.array() < 0.0).any())
       f.field().fail("frequencies >= 0 Hz", fmt_vec(sc.disturbance.frequency_hz));
   }
+  return duration;
+}
+
+void read_output(const Node& top, Scenario& sc) {
+  const Node out = top.child("output");
+  out.keys({"dir", "trajectory_csv"}, "a mapping of output settings");
+  if (const Node d = out.child("dir"); d.present()) {
+    sc.output_dir = d.field().string();
+    if (sc.output_dir.empty()) d.field().fail("a folder name");
+  }
+  sc.trajectory_csv = bool_or(out.child("trajectory_csv"), true);
+}
+
+/// The plant's state at t = 0: initial_q / initial_qd if given, else the reference's start.
+void initial_state(const std::optional<Eigen::VectorXd>& initial_q, bool qd_given, Scenario& sc) {
+  const int n = sc.robot.dof();
+  if (initial_q) {
+    sc.initial_q = *initial_q;
+    if (!qd_given) sc.initial_qd = Eigen::VectorXd::Zero(n);
+    return;
+  }
+  sc.initial_q = sc.reference.q_start;
+  if (qd_given) return;
+  std::visit(
+      [&](const auto& table) {
+        if constexpr (!std::is_same_v<std::decay_t<decltype(table)>, std::monostate>)
+          sc.initial_qd = Eigen::VectorXd(table.sample(0).qd);
+      },
+      sc.reference.table);
+}
+
+Scenario parse_root(const Field& root, const std::string& source, const std::string& base_dir,
+                    const std::vector<std::string>& overrides) {
+  Registry reg;
+  parse_overrides(overrides, reg);
+  const Node top(&reg, "", root, root);
+  top.keys({"name", "description", "plant", "controller", "trajectory", "sensors", "sim", "output"},
+           "a mapping of scenario sections (plant, controller, trajectory, sensors, sim, output)");
+  Scenario sc;
+  sc.source = source;
+  sc.name = stem_of(source);
+  if (const Node nm = top.child("name"); nm.present()) {
+    sc.name = nm.field().string();
+    bool ok = !sc.name.empty() && sc.name != "." && sc.name != "..";
+    for (char c : sc.name) ok = ok && c != '/' && c != '\\' && static_cast<unsigned char>(c) >= 0x20;
+    if (!ok) nm.field().fail("a name usable as a folder name (no '/')");
+  }
+  if (const Node d = top.child("description"); d.present()) sc.description = d.field().string();
+
+  read_plant(top, base_dir, sc);
+  const int n = sc.robot.dof();
+  read_controller(top, sc);
+  const std::optional<double> duration = read_sim(top, sc);
+  const Node dur = top.child("sim").child("duration");
 
   // trajectory
   const Node traj = top.child("trajectory");
@@ -610,33 +670,13 @@ Scenario parse_root(const Field& root, const std::string& source, const std::str
   // sensors
   read_sensors(top.child("sensors"), n, sc.sensors);
 
-  // output
-  const Node out = top.child("output");
-  out.keys({"dir", "trajectory_csv"}, "a mapping of output settings");
-  if (const Node d = out.child("dir"); d.present()) {
-    sc.output_dir = d.field().string();
-    if (sc.output_dir.empty()) d.field().fail("a folder name");
-  }
-  sc.trajectory_csv = bool_or(out.child("trajectory_csv"), true);
+  read_output(top, sc);
 
   refuse_unused_overrides(reg);
 
   // The reference last: everything it depends on is valid by now.
   build_reference(spec, sc.robot, initial_q, sc.period_s, sc.duration_s, sc.reference);
-  if (initial_q) {
-    sc.initial_q = *initial_q;
-    if (!iqd.present()) sc.initial_qd = Eigen::VectorXd::Zero(n);
-  } else {
-    sc.initial_q = sc.reference.q_start;
-    if (!iqd.present()) {
-      std::visit(
-          [&](const auto& table) {
-            if constexpr (!std::is_same_v<std::decay_t<decltype(table)>, std::monostate>)
-              sc.initial_qd = Eigen::VectorXd(table.sample(0).qd);
-          },
-          sc.reference.table);
-    }
-  }
+  initial_state(initial_q, iqd.present(), sc);
   return sc;
 }
 

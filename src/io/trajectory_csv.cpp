@@ -16,7 +16,7 @@
 #include <fmt/compile.h>
 #include <fmt/format.h>
 
-#include "ismc/io/errors.hpp"
+#include "ismc/core/errors.hpp"
 
 namespace ismc {
 
@@ -89,36 +89,24 @@ void append_header(fmt::memory_buffer& buf, int n) {
   buf.push_back('\n');
 }
 
-/// The longest row of N joints: 8 N + 7 numbers of at most 24 characters ("-2.2250738585072014e-308") and a
-/// separator each.
-template <int N> constexpr std::size_t kMaxRowChars = (8 * N + 7) * 25 + 1;
+/// The longest row of a trace: its columns (8 n + 7 numbers) of at most 24 characters
+/// ("-2.2250738585072014e-308") and a separator each.
+std::size_t max_row_chars(const Trace& trace) { return trace.columns() * 25 + 1; }
 
-/// Writes one row at p (room for kMaxRowChars<N>) and returns the end. Each double in its shortest round-trip
-/// form (fmt's Dragonbox), the format compiled at build time and written straight into the character array:
-/// this is the cost that matters when a run writes trajectory.csv (docs/PERFORMANCE.md).
-template <int N> char* format_row(char* p, const SimTraceRow<N>& r) {
-  p = fmt::format_to(p, FMT_COMPILE("{}"), r.t);
-  const auto vec = [&p](const auto& v) {
-    for (int i = 0; i < v.size(); ++i) p = fmt::format_to(p, FMT_COMPILE(",{}"), v(i));
-  };
-  vec(r.q);
-  vec(r.qd);
-  vec(r.q_des);
-  vec(r.qd_des);  // column qddes: the desired joint speed (qd of the reference)
-  vec(r.u_cmd);
-  vec(r.u);
-  vec(r.corr);
-  vec(r.s);
-  vec(r.ee);
-  vec(r.ee_des);
+/// Writes row k of the trace at p (room for max_row_chars()) and returns the end. Each double in its shortest
+/// round-trip form (fmt's Dragonbox), the format compiled at build time and written straight into the
+/// character array: this is the cost that matters when a run writes trajectory.csv (docs/PERFORMANCE.md).
+char* format_row(char* p, const Trace& trace, std::size_t k) {
+  p = fmt::format_to(p, FMT_COMPILE("{}"), trace.column(0)[k]);
+  for (std::size_t c = 1; c < trace.columns(); ++c) p = fmt::format_to(p, FMT_COMPILE(",{}"), trace.column(c)[k]);
   *p++ = '\n';
   return p;
 }
 
-template <int N> void append_row(fmt::memory_buffer& buf, const SimTraceRow<N>& r) {
+void append_row(fmt::memory_buffer& buf, const Trace& trace, std::size_t k) {
   const std::size_t at = buf.size();
-  buf.resize(at + kMaxRowChars<N>);
-  char* end = format_row<N>(buf.data() + at, r);
+  buf.resize(at + max_row_chars(trace));
+  char* end = format_row(buf.data() + at, trace, k);
   buf.resize(static_cast<std::size_t>(end - buf.data()));
 }
 
@@ -130,41 +118,34 @@ nlohmann::json array(const Eigen::VectorXd& v) {
 
 }  // namespace
 
-std::vector<std::string> trajectory_csv_columns(int n) {
-  std::vector<std::string> c;
-  c.reserve(static_cast<std::size_t>(8 * n + 7));
-  c.emplace_back("t");
-  for (const char* prefix : {"q", "qd", "qdes", "qddes", "ucmd", "u", "corr", "s"})
-    for (int i = 1; i <= n; ++i) c.push_back(fmt::format("{}{}", prefix, i));
-  for (const char* e : {"ee_x", "ee_y", "ee_z", "ee_x_des", "ee_y_des", "ee_z_des"}) c.emplace_back(e);
-  return c;
-}
+std::vector<std::string> trajectory_csv_columns(int n) { return Trace::column_names(n); }
 
-template <int N> void format_trajectory_csv(std::string& out, const std::vector<SimTraceRow<N>>& rows) {
+void format_trajectory_csv(std::string& out, const Trace& trace) {
   fmt::memory_buffer buf;
-  append_header(buf, N);
-  buf.reserve(buf.size() + rows.size() * kMaxRowChars<N> / 2);
-  for (const SimTraceRow<N>& r : rows) append_row<N>(buf, r);
+  append_header(buf, trace.dof());
+  buf.reserve(buf.size() + trace.rows() * max_row_chars(trace) / 2);
+  for (std::size_t k = 0; k < trace.rows(); ++k) append_row(buf, trace, k);
   out.append(buf.data(), buf.size());
 }
 
-template <int N> void write_trajectory_csv(const std::string& path, const std::vector<SimTraceRow<N>>& rows) {
+void write_trajectory_csv(const std::string& path, const Trace& trace) {
   AtomicFile file(path);
   fmt::memory_buffer header;
-  append_header(header, N);
+  append_header(header, trace.dof());
   // Formatting the numbers is most of the cost, so the rows are cut in two: a second thread formats the later
   // half into memory while this one formats the first half and writes it in chunks of 256 KiB (one reused
   // buffer: it stays in the cache, and each write hands the kernel a large block); then the second half is
   // written. The file is the same, byte for byte, as one thread would make (tests/io/trajectory_csv_test.cpp).
   // Short runs stay on one thread.
   constexpr std::size_t kSplitRows = 1000;
-  const std::size_t half = rows.size() >= kSplitRows ? rows.size() / 2 : rows.size();
+  const std::size_t rows = trace.rows(), row_chars = max_row_chars(trace);
+  const std::size_t half = rows >= kSplitRows ? rows / 2 : rows;
   fmt::memory_buffer later;
   std::thread helper;
-  if (half < rows.size()) {
-    helper = std::thread([&rows, &later, half] {
-      later.reserve((rows.size() - half) * kMaxRowChars<N>);
-      for (std::size_t k = half; k < rows.size(); ++k) append_row<N>(later, rows[k]);
+  if (half < rows) {
+    helper = std::thread([&trace, &later, half, rows, row_chars] {
+      later.reserve((rows - half) * row_chars);
+      for (std::size_t k = half; k < rows; ++k) append_row(later, trace, k);
     });
   }
   struct Join {
@@ -174,11 +155,11 @@ template <int N> void write_trajectory_csv(const std::string& path, const std::v
     }
   } join{helper};
   constexpr std::size_t kChunk = std::size_t{1} << 18;
-  std::vector<char> chunk(kChunk + kMaxRowChars<N>);
+  std::vector<char> chunk(kChunk + row_chars);
   char* const begin = chunk.data();
   char* p = std::copy(header.data(), header.data() + header.size(), begin);
   for (std::size_t k = 0; k < half; ++k) {
-    p = format_row<N>(p, rows[k]);
+    p = format_row(p, trace, k);
     if (static_cast<std::size_t>(p - begin) >= kChunk) {
       file.write(begin, static_cast<std::size_t>(p - begin));
       p = begin;
@@ -246,17 +227,5 @@ nlohmann::json summary_json(const Scenario& sc, const ScenarioResult& r) {
                 {"duration", "s"},                {"wall_time", "s"}};
   return j;
 }
-
-#define ISMC_TRAJECTORY_CSV_INSTANTIATE(N)                                                              \
-  template void format_trajectory_csv<N>(std::string&, const std::vector<SimTraceRow<N>>&);           \
-  template void write_trajectory_csv<N>(const std::string&, const std::vector<SimTraceRow<N>>&);
-ISMC_TRAJECTORY_CSV_INSTANTIATE(1)
-ISMC_TRAJECTORY_CSV_INSTANTIATE(2)
-ISMC_TRAJECTORY_CSV_INSTANTIATE(3)
-ISMC_TRAJECTORY_CSV_INSTANTIATE(4)
-ISMC_TRAJECTORY_CSV_INSTANTIATE(5)
-ISMC_TRAJECTORY_CSV_INSTANTIATE(6)
-ISMC_TRAJECTORY_CSV_INSTANTIATE(7)
-#undef ISMC_TRAJECTORY_CSV_INSTANTIATE
 
 }  // namespace ismc

@@ -13,7 +13,7 @@
 
 #include <fmt/format.h>
 
-#include "ismc/io/errors.hpp"
+#include "ismc/core/errors.hpp"
 
 namespace ismc::yaml {
 
@@ -53,13 +53,16 @@ std::string unit_suffix(std::string_view unit) {
   return s;
 }
 
-std::string join(std::initializer_list<std::string_view> items) {
+std::string join(std::span<const std::string_view> items) {
   std::string out;
   for (std::string_view s : items) {
     if (!out.empty()) out += ", ";
     out += s;
   }
   return out;
+}
+std::string join(std::initializer_list<std::string_view> items) {
+  return join(std::span<const std::string_view>(items.begin(), items.size()));
 }
 
 }  // namespace
@@ -273,6 +276,10 @@ std::string Field::string() const {
 }
 
 std::string Field::choice(std::initializer_list<std::string_view> choices) const {
+  return choice(std::span<const std::string_view>(choices.begin(), choices.size()));
+}
+
+std::string Field::choice(std::span<const std::string_view> choices) const {
   const std::string expected = fmt::format("one of {}", join(choices));
   if (!is_scalar()) fail(expected);
   const std::string& t = node_.Scalar();

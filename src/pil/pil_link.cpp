@@ -22,7 +22,7 @@
 
 #include <fmt/format.h>
 
-#include "ismc/io/errors.hpp"
+#include "ismc/core/errors.hpp"
 #include "ismc/pil/pil.hpp"
 
 namespace ismc {

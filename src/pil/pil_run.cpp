@@ -3,19 +3,23 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <exception>
+#include <optional>
 #include <limits>
 #include <memory>
 #include <string>
 
 #include <fmt/format.h>
 
-#include "../io/scenario_internal.hpp"
 #include "ismc/control/ismc.hpp"
 #include "ismc/drive/adc.hpp"
 #include "ismc/drive/motor_duty.hpp"
 #include "ismc/drive/velocity.hpp"
-#include "ismc/io/errors.hpp"
+#include "ismc/core/errors.hpp"
 #include "ismc/io/trajectory_csv.hpp"
+#include "ismc/run/run.hpp"
+#include "ismc/run/trace.hpp"
+#include "ismc/sim/closed_loop.hpp"
 #include "ismc/kinematics/forward_kinematics.hpp"
 #include "ismc/model/builtin.hpp"
 #include "ismc/pil/pil.hpp"
@@ -215,22 +219,120 @@ void check_pil_scenario(const Scenario& sc) {
   if (sc.sensors.adc_bits < 1 || sc.sensors.adc_bits > 16) refuse(sc, "sensors.adc_bits: 1 to 16 for the link's u16 counts");
 }
 
-PilResult run_pil(const Scenario& sc, const PilOptions& o, const std::string& csv_path) {
+namespace {
+
+/// The target as the closed loop's sample stage (sim/closed_loop.hpp): the plant's angles become ADC counts of
+/// the firmware's calibration, the target answers with duties, and the plant receives the motors' torque
+/// u = u_s (d - qd / w_nl) at its actual speed (eq. (4.1)); the target's cost per step is accumulated.
+class PilStage final : public SampleStage<N> {
+ public:
+  PilStage(const Model<double, N>& plant, SampleTarget& target, const drive::AdcCalibration<float, N>& cal, int adc_bits,
+           PilResult& res)
+      : plant_(plant), target_(target), motor_(drive::MotorLine<double, N>::from_model(plant)),
+        full_scale_(static_cast<std::uint16_t>((1u << adc_bits) - 1u)), res_(res) {
+    for (int i = 0; i < N; ++i) {
+      cal_.joint[i].offset_rad = cal.joint[i].offset_rad;
+      cal_.joint[i].gain_rad_per_count = cal.joint[i].gain_rad_per_count;
+    }
+  }
+
+  void reset() noexcept override {}
+
+  StageStatus step(long, double, const VecN<double, N>& q, const VecN<double, N>& qd, const JointSample<double, N>& ref,
+                   StageOutput<N>& out) noexcept override {
+    link::PilSample m;
+    for (int i = 0; i < N; ++i) {
+      m.counts[i] = drive::angle_to_count(cal_.joint[i], q(i), full_scale_);
+      m.q_des[i] = static_cast<float>(ref.q(i));
+      m.qd_des[i] = static_cast<float>(ref.qd(i));
+      m.qdd_des[i] = static_cast<float>(ref.qdd(i));
+    }
+    link::PilDuties d;
+    try {
+      d = target_.step(m);
+    } catch (...) {
+      // A lost link ends the run here and is rethrown by run_pil() after the loop.
+      error_ = std::current_exception();
+      StageStatus st;
+      st.status = SimStatus::firmware_fault;
+      st.quantity = "link";
+      return st;
+    }
+    if (d.state != static_cast<std::uint8_t>(link::SafetyState::running)) {
+      res_.fault = fault_name(d.fault);
+      StageStatus st;
+      st.status = SimStatus::firmware_fault;
+      st.quantity = fault_name(d.fault);
+      return st;
+    }
+    VecN<double, N> duty;
+    for (int i = 0; i < N; ++i) {
+      out.u_cmd(i) = d.tau[i];
+      duty(i) = d.duty[i];
+      out.s(i) = d.s[i];
+    }
+    out.corr.setZero();  // the target does not compute the split
+    out.u = drive::duty_to_torque(motor_, duty, qd);
+    for (int i = 0; i < N; ++i) {
+      const TorqueBounds<double> b = motor_bounds(plant_.link(i), qd(i));
+      out.lower(i) = b.lower;
+      out.upper(i) = b.upper;
+      // |d| <= 1 puts u inside the bounds up to one rounding; the clip makes it exact.
+      if (plant_.link(i).has_motor()) out.u(i) = std::min(std::max(out.u(i), b.lower), b.upper);
+    }
+    account(d);
+    return {};
+  }
+
+  /// The exception of a failed exchange, if one ended the run.
+  std::exception_ptr error() const noexcept { return error_; }
+
+  /// Means of the cost per step.
+  void finish() noexcept {
+    PilFirmwareReport& f = res_.firmware;
+    if (f.steps == 0) return;
+    const double n = static_cast<double>(f.steps);
+    f.cost_mean = sum_cost_ / n;
+    f.sensor_mean = sum_sensor_ / n;
+    f.control_mean = sum_control_ / n;
+    f.output_mean = sum_output_ / n;
+  }
+
+ private:
+  void account(const link::PilDuties& d) noexcept {
+    PilFirmwareReport& f = res_.firmware;
+    const std::uint32_t c = d.cost();
+    ++f.steps;
+    sum_cost_ += c;
+    sum_sensor_ += d.cost_sensor;
+    sum_control_ += d.cost_control;
+    sum_output_ += d.cost_output;
+    f.cost_max = std::max(f.cost_max, c);
+    f.sensor_max = std::max(f.sensor_max, d.cost_sensor);
+    f.control_max = std::max(f.control_max, d.cost_control);
+    f.output_max = std::max(f.output_max, d.cost_output);
+  }
+
+  const Model<double, N>& plant_;
+  SampleTarget& target_;
+  drive::MotorLine<double, N> motor_;
+  drive::AdcCalibration<double, N> cal_;
+  std::uint16_t full_scale_;
+  PilResult& res_;
+  std::exception_ptr error_;
+  double sum_cost_ = 0, sum_sensor_ = 0, sum_control_ = 0, sum_output_ = 0;
+};
+
+}  // namespace
+
+PilResult run_pil(const Scenario& sc, const PilOptions& o, Trace* trace) {
   check_pil_scenario(sc);
   const auto* reference = std::get_if<JointTable<double, N>>(&sc.reference.table);
   if (reference == nullptr) throw std::logic_error("run_pil: the scenario has no 6-joint reference");
   const Model<double, N> plant_model(sc.robot.params<N>());
-  SimOptions<N> opt = scenario_detail::sim_options<N>(sc);
+  SimOptions<N> opt = sim_options<N>(sc);
   opt.sensors = SensorOptions<double, N>{};  // the target measures: counts go to it, angles come from the plant
-  detail::Plant<N> plant(plant_model, opt);
-  const drive::MotorLine<double, N> motor = drive::MotorLine<double, N>::from_model(plant_model);
   const drive::AdcCalibration<float, N> cal = calibration(sc, plant_model);
-  drive::AdcCalibration<double, N> cal_d;
-  for (int i = 0; i < N; ++i) {
-    cal_d.joint[i].offset_rad = cal.joint[i].offset_rad;
-    cal_d.joint[i].gain_rad_per_count = cal.joint[i].gain_rad_per_count;
-  }
-  const auto full_scale = static_cast<std::uint16_t>((1u << sc.sensors.adc_bits) - 1u);
 
   PilResult res;
   res.velocity_cutoff_hz = sc.sensors.lowpass_hz;
@@ -258,103 +360,24 @@ PilResult run_pil(const Scenario& sc, const PilOptions& o, const std::string& cs
     target = std::make_unique<LinkTarget>(*lnk);
   }
 
-  const double T = sc.period_s;
-  const long K = static_cast<long>(std::ceil(sc.duration_s / T - 1e-9));
-  const int sub = static_cast<int>(std::ceil(T / sc.substep_s - 1e-9));
-  const double h_rk = T / sub;
-  double h_dp = sc.substep_s;
-  std::vector<SimTraceRow<N>> trace;
-  if (!csv_path.empty()) trace.reserve(static_cast<std::size_t>(K + 1));
-  MetricsAccumulator<double, N> acc(opt.window_start_s, opt.window_end_s);
-  Data<double, N> data(plant_model);
-  VecN<double, N> q = scenario_detail::fixed<N>(sc.initial_q), qd = scenario_detail::fixed<N>(sc.initial_qd);
-  std::string status = "ok";
-  long samples = 0;
-  double sum_cost = 0, sum_sensor = 0, sum_control = 0, sum_output = 0;
+  PilStage stage(plant_model, *target, cal, sc.sensors.adc_bits, res);
+  std::optional<TraceRecorder<N>> recorder;
+  if (trace != nullptr) {
+    trace->reset(N, static_cast<std::size_t>(sc.expected_samples()));
+    recorder.emplace(*trace);
+  }
   const auto start = std::chrono::steady_clock::now();
-  for (long k = 0; k <= K; ++k) {
-    const double t = static_cast<double>(k) * T;
-    const JointSample<double, N> ref = reference->sample(static_cast<std::size_t>(k));
-    link::PilSample m;
-    for (int i = 0; i < N; ++i) {
-      m.counts[i] = drive::angle_to_count(cal_d.joint[i], q(i), full_scale);
-      m.q_des[i] = static_cast<float>(ref.q(i));
-      m.qd_des[i] = static_cast<float>(ref.qd(i));
-      m.qdd_des[i] = static_cast<float>(ref.qdd(i));
-    }
-    const link::PilDuties d = target->step(m);
-    if (d.state != static_cast<std::uint8_t>(link::SafetyState::running)) {
-      status = "firmware_fault";
-      res.fault = fault_name(d.fault);
-      res.result.fail_time_s = t;
-      res.result.fail_quantity = res.fault;
-      break;
-    }
-    VecN<double, N> u_cmd, duty, u, lower, upper, s;
-    for (int i = 0; i < N; ++i) {
-      u_cmd(i) = d.tau[i];
-      duty(i) = d.duty[i];
-      s(i) = d.s[i];
-    }
-    u = drive::duty_to_torque(motor, duty, qd);
-    for (int i = 0; i < N; ++i) {
-      const TorqueBounds<double> b = motor_bounds(plant_model.link(i), qd(i));
-      lower(i) = b.lower;
-      upper(i) = b.upper;
-      // |d| <= 1 puts u inside the bounds up to one rounding; the clip makes it exact.
-      if (plant_model.link(i).has_motor()) u(i) = std::min(std::max(u(i), b.lower), b.upper);
-    }
-    const Vec3<double> ee = forward_kinematics(plant_model, data, q).p;
-    const std::size_t kr = std::min(static_cast<std::size_t>(k), reference->size() - 1);
-    const Vec3<double>& ee_des = reference->row(kr).p_desired;
-    const VecN<double, N> corr = VecN<double, N>::Zero();  // the target does not compute the split
-    acc.add(t, u_cmd, u, corr, VecN<double, N>(q - ref.q), qd, (ee - ee_des).norm(), lower, upper, T);
-    if (!csv_path.empty()) trace.push_back({t, q, qd, ref.q, ref.qd, ref.qdd, u_cmd, u, corr, s, ee, ee_des});
-    samples = k + 1;
-    const std::uint32_t c = d.cost();
-    ++res.firmware.steps;
-    sum_cost += c;
-    sum_sensor += d.cost_sensor;
-    sum_control += d.cost_control;
-    sum_output += d.cost_output;
-    res.firmware.cost_max = std::max(res.firmware.cost_max, c);
-    res.firmware.sensor_max = std::max(res.firmware.sensor_max, d.cost_sensor);
-    res.firmware.control_max = std::max(res.firmware.control_max, d.cost_control);
-    res.firmware.output_max = std::max(res.firmware.output_max, d.cost_output);
-    if (k == K) break;
-    bool ok = true;
-    if (sc.integrator == Integrator::rk4) {
-      for (int j = 0; j < sub && ok; ++j) ok = plant.rk4(t + j * h_rk, h_rk, q, qd, u);
-    } else {
-      ok = plant.dopri5(t, T, h_dp, q, qd, u);
-    }
-    if (!ok || !q.allFinite() || !qd.allFinite()) {
-      status = q.allFinite() && qd.allFinite() ? "singular_mass_matrix" : "non_finite_state";
-      res.result.fail_time_s = t + T;
-      res.result.fail_quantity = q.allFinite() && qd.allFinite() ? "M(q)" : "q";
-      break;
-    }
-  }
+  const SimResult<N> r = run_closed_loop<N>(plant_model, stage, *reference, VecN<double, N>(sc.initial_q.head<N>()),
+                                            VecN<double, N>(sc.initial_qd.head<N>()), opt, recorder ? &*recorder : nullptr);
   const auto stop = std::chrono::steady_clock::now();
-  if (res.firmware.steps > 0) {
-    const double n = static_cast<double>(res.firmware.steps);
-    res.firmware.cost_mean = sum_cost / n;
-    res.firmware.sensor_mean = sum_sensor / n;
-    res.firmware.control_mean = sum_control / n;
-    res.firmware.output_mean = sum_output / n;
-  }
+  if (stage.error()) std::rethrow_exception(stage.error());
+  stage.finish();
   if (lnk) {
     res.firmware.counters = lnk->counters();
     (void)lnk->command(link::Stop{});
   }
-  if (!csv_path.empty()) write_trajectory_csv<N>(csv_path, trace);
-
-  ScenarioResult& out = res.result;
-  out.ok = status == "ok";
-  out.status = status;
-  out.samples = samples;
-  out.wall_time_s = std::chrono::duration<double>(stop - start).count();
-  scenario_detail::copy_metrics<N>(acc.result(), out);
+  copy_result(r, res.result);
+  res.result.wall_time_s = std::chrono::duration<double>(stop - start).count();
   return res;
 }
 

@@ -10,8 +10,9 @@
 
 #include <fmt/format.h>
 
-#include "ismc/io/errors.hpp"
+#include "ismc/core/errors.hpp"
 #include "ismc/io/report.hpp"
+#include "ismc/io/trajectory_csv.hpp"
 #include "reproduce_internal.hpp"
 
 namespace ismc {
@@ -85,7 +86,9 @@ Scenario with_payload_mass(const Scenario& sc, double kg) {
 
 void run_traced(Run& run, const fs::path& scratch) {
   const fs::path csv = scratch / (run.key + ".csv");
-  run.result = run_scenario(run.scenario, csv.string());
+  Trace trace;
+  run.result = run_scenario(run.scenario, &trace);
+  write_trajectory_csv(csv.string(), trace);
   run.trace = report::read_numeric_csv(csv);
   std::error_code ec;
   fs::remove(csv, ec);

@@ -8,6 +8,7 @@
 // - the window from the path start against the first sample of the CSV within the bound;
 // - refused arguments.
 #include "ismc/analysis/dlcc.hpp"
+#include "ismc/io/scenario.hpp"
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -25,7 +26,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "ismc/io/errors.hpp"
+#include "ismc/core/errors.hpp"
 
 namespace ismc {
 namespace {

@@ -19,7 +19,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "ismc/io/errors.hpp"
+#include "ismc/core/errors.hpp"
 #include "ismc/io/report.hpp"
 
 namespace {

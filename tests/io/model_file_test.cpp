@@ -15,7 +15,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "ismc/io/errors.hpp"
+#include "ismc/core/errors.hpp"
 #include "ismc/io/yaml_util.hpp"
 #include "ismc/kinematics/forward_kinematics.hpp"
 #include "ismc/model/builtin.hpp"

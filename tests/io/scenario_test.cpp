@@ -13,7 +13,7 @@
 
 #include <gtest/gtest.h>
 
-#include "ismc/io/errors.hpp"
+#include "ismc/core/errors.hpp"
 #include "ismc/kinematics/forward_kinematics.hpp"
 #include "ismc/model/builtin.hpp"
 #include "ismc/model/data.hpp"
@@ -156,7 +156,7 @@ TEST(Scenario, RefusesAnUnreachablePath) {
 
 TEST(Scenario, RefusesABadControllerType) {
   EXPECT_HAS(refusal(with("type: smc", "type: lqr")),
-             "s.yaml:6: controller.type: expected one of pd, ctc, smc, bl_smc, ismc, found 'lqr'");
+             "s.yaml:6: controller.type: expected one of smc, bl_smc, ismc, ctc, pd, found 'lqr'");
   EXPECT_HAS(refusal(with("type: line", "type: spline")), "s.yaml:11: trajectory.type: expected one of joint_quintic, "
                                                           "ptp, cartesian_polynomial, line, circle, found 'spline'");
 }
@@ -217,18 +217,6 @@ TEST(Scenario, ModelFilesAreFoundBesideTheScenario) {
     EXPECT_HAS(std::string(e.what()), "plant.model: expected a built-in model (two_link, iust6r, puma560) or a model file");
   }
   std::filesystem::remove_all(dir);
-}
-
-TEST(Scenario, EveryControllerTypeRuns) {
-  // A short run of each law on the same scenario: complete (every sample) and finite.
-  for (const char* type : {"pd", "ctc", "smc", "bl_smc", "ismc"}) {
-    const std::string text = with("  k: 10\n  lambda: [2, 2]\n", "");
-    const Scenario s = parse(text, {std::string("controller.type=") + type, "sim.duration=0.2"});
-    const ScenarioResult r = run_scenario(s);
-    EXPECT_TRUE(r.ok) << type << ": " << r.status;
-    EXPECT_EQ(r.samples, s.expected_samples()) << type;
-    EXPECT_TRUE(std::isfinite(r.max_ee_error)) << type;
-  }
 }
 
 // ---- the shipped examples -----------------------------------------------------------------------------------

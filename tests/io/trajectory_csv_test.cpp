@@ -13,7 +13,8 @@
 #include <random>
 #include <sstream>
 
-#include "ismc/io/errors.hpp"
+#include "ismc/core/errors.hpp"
+#include "ismc/sim/simulator.hpp"
 
 namespace ismc {
 namespace {
@@ -42,6 +43,22 @@ std::vector<SimTraceRow<3>> random_rows(std::size_t n, unsigned seed) {
   return rows;
 }
 
+/// The rows as a run's trace (run/trace.hpp), through the recorder the runs use.
+Trace to_trace(const std::vector<SimTraceRow<3>>& rows) {
+  Trace trace;
+  trace.reset(3, rows.size());
+  TraceRecorder<3> rec(trace);
+  for (const SimTraceRow<3>& r : rows) {
+    StageOutput<3> o;
+    o.u_cmd = r.u_cmd;
+    o.u = r.u;
+    o.corr = r.corr;
+    o.s = r.s;
+    rec.on_sample({r.t, r.q, r.qd, r.q_des, r.qd_des, r.qdd_des, &o, r.ee, r.ee_des});
+  }
+  return trace;
+}
+
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::stringstream ss;
@@ -64,9 +81,9 @@ TEST_F(TrajectoryCsv, FileEqualsTheSingleThreadedTextForShortAndLongRuns) {
   for (const std::size_t n : {std::size_t{1}, std::size_t{10}, std::size_t{999}, std::size_t{1000}, std::size_t{4001}}) {
     const std::vector<SimTraceRow<3>> rows = random_rows(n, static_cast<unsigned>(n));
     std::string text;
-    format_trajectory_csv<3>(text, rows);
+    format_trajectory_csv(text, to_trace(rows));
     const fs::path p = dir_ / "trajectory.csv";
-    write_trajectory_csv<3>(p.string(), rows);
+    write_trajectory_csv(p.string(), to_trace(rows));
     EXPECT_EQ(slurp(p), text) << n << " rows";
   }
 }
@@ -74,7 +91,7 @@ TEST_F(TrajectoryCsv, FileEqualsTheSingleThreadedTextForShortAndLongRuns) {
 TEST_F(TrajectoryCsv, EveryNumberReadsBackExactlyInColumnOrder) {
   const std::vector<SimTraceRow<3>> rows = random_rows(1500, 7);
   const fs::path p = dir_ / "trajectory.csv";
-  write_trajectory_csv<3>(p.string(), rows);
+  write_trajectory_csv(p.string(), to_trace(rows));
   std::ifstream in(p);
   std::string line;
   ASSERT_TRUE(std::getline(in, line));
@@ -114,7 +131,7 @@ TEST_F(TrajectoryCsv, EveryNumberReadsBackExactlyInColumnOrder) {
 TEST_F(TrajectoryCsv, AFailedWriteLeavesNoFileAndNamesThePath) {
   const fs::path p = dir_ / "no_such_folder" / "trajectory.csv";
   try {
-    write_trajectory_csv<3>(p.string(), random_rows(2000, 3));
+    write_trajectory_csv(p.string(), to_trace(random_rows(2000, 3)));
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_EQ(e.kind(), ErrorKind::output);

@@ -19,7 +19,7 @@
 #include <thread>
 #include <vector>
 
-#include "ismc/io/errors.hpp"
+#include "ismc/core/errors.hpp"
 #include "ismc/io/scenario.hpp"
 #include "ismc/link/messages.hpp"
 #include "ismc/pil/pil.hpp"
@@ -39,33 +39,6 @@ fs::path find_image() {
   for (const fs::path& d : dirs)
     if (fs::exists(d / "ismc-mps2.elf")) return d / "ismc-mps2.elf";
   return {};
-}
-
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<std::vector<double>> rows;
-  std::size_t col(const std::string& name) const {
-    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
-  }
-};
-
-Csv read_csv(const fs::path& p) {
-  Csv c;
-  std::ifstream in(p);
-  std::string line;
-  if (std::getline(in, line)) {
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) c.header.push_back(cell);
-  }
-  while (std::getline(in, line)) {
-    std::vector<double> row;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) row.push_back(std::strtod(cell.c_str(), nullptr));
-    c.rows.push_back(std::move(row));
-  }
-  return c;
 }
 
 class Pil : public ::testing::Test {
@@ -97,23 +70,24 @@ class Pil : public ::testing::Test {
 
 TEST_F(Pil, TrackingOnTheCortexM3MatchesTheHostTwinAtEverySample) {
   const Scenario sc = track(3.0);
-  const PilResult fw = run_pil(sc, qemu_options(), (dir_ / "pil.csv").string());
+  Trace a, b;
+  const PilResult fw = run_pil(sc, qemu_options(), &a);
   PilOptions t;
   t.target = PilTarget::twin;
-  const PilResult tw = run_pil(sc, t, (dir_ / "twin.csv").string());
+  const PilResult tw = run_pil(sc, t, &b);
   ASSERT_EQ(fw.result.status, "ok") << fw.fault;
   ASSERT_EQ(tw.result.status, "ok") << tw.fault;
-  const Csv a = read_csv(dir_ / "pil.csv"), b = read_csv(dir_ / "twin.csv");
-  ASSERT_EQ(a.rows.size(), 3001u);
-  ASSERT_EQ(b.rows.size(), a.rows.size());
+  ASSERT_EQ(a.rows(), 3001u);
+  ASSERT_EQ(b.rows(), a.rows());
   for (int i = 1; i <= 6; ++i) {
-    const std::size_t cq = a.col("q" + std::to_string(i)), cu = a.col("ucmd" + std::to_string(i));
+    const std::string q = "q" + std::to_string(i), u = "ucmd" + std::to_string(i);
+    const std::span<const double> aq = a.column(q), bq = b.column(q), au = a.column(u), bu = b.column(u);
     double peak = 0;
-    for (const auto& r : b.rows) peak = std::max(peak, std::abs(r[cu]));
+    for (double v : bu) peak = std::max(peak, std::abs(v));
     double dq = 0, du = 0;
-    for (std::size_t k = 0; k < a.rows.size(); ++k) {
-      dq = std::max(dq, std::abs(a.rows[k][cq] - b.rows[k][cq]));
-      du = std::max(du, std::abs(a.rows[k][cu] - b.rows[k][cu]));
+    for (std::size_t k = 0; k < a.rows(); ++k) {
+      dq = std::max(dq, std::abs(aq[k] - bq[k]));
+      du = std::max(du, std::abs(au[k] - bu[k]));
     }
     EXPECT_LE(dq, 1e-3) << "joint " << i;
     EXPECT_LE(du, 0.01 * peak) << "joint " << i << ", peak " << peak;

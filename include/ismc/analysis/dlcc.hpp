@@ -28,7 +28,8 @@
 
 #include <Eigen/Core>
 
-#include "ismc/io/scenario.hpp"
+#include "ismc/run/run.hpp"
+#include "ismc/run/scenario.hpp"
 
 namespace ismc {
 

@@ -4,13 +4,13 @@
 /// - trajectory.csv: a header row naming the columns
 ///     t, q1..qn, qd1..qdn, qdes1..qdesn, qddes1..qddesn, ucmd1..ucmdn, u1..un, corr1..corrn, s1..sn,
 ///     ee_x, ee_y, ee_z, ee_x_des, ee_y_des, ee_z_des
-///   and one row per control sample (SimTraceRow): q and qd the plant's true angles and speeds, qdes and qddes
+///   and one row per control sample (run/trace.hpp): q and qd the plant's true angles and speeds, qdes and qddes
 ///   the reference angles and speeds (q_des, qd_des), ucmd the controller's command, u the torque applied to
 ///   the plant after the eq. (4.1) clip, corr the correction part of the command (control/controller.hpp),
 ///   s the sliding variable, ee the tool position of the plant and ee_des the path's. SI units. Every number
 ///   is the shortest decimal that reads back to the same double (so a reader recomputes exactly what the
 ///   simulator saw);
-/// - summary.json: the run's status and metrics (analysis/metrics.hpp) and what was run.
+/// - summary.json: the run's status and metrics (sim/metrics.hpp) and what was run.
 /// Both are written into a temporary file beside the target and renamed over it, so that a failed write
 /// leaves no half file; a failure is InputError(ErrorKind::output) naming the path.
 
@@ -20,19 +20,19 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ismc/io/scenario.hpp"
-#include "ismc/sim/simulator.hpp"
+#include "ismc/run/run.hpp"
+#include "ismc/run/trace.hpp"
 
 namespace ismc {
 
 /// The column names of trajectory.csv for n joints, in file order.
 std::vector<std::string> trajectory_csv_columns(int n);
 
-/// Appends the CSV text (header and rows) to out.
-template <int N> void format_trajectory_csv(std::string& out, const std::vector<SimTraceRow<N>>& rows);
+/// Appends the CSV text (header and rows) of a run's trace to out.
+void format_trajectory_csv(std::string& out, const Trace& trace);
 
-/// Writes the CSV to path (temporary file, then rename).
-template <int N> void write_trajectory_csv(const std::string& path, const std::vector<SimTraceRow<N>>& rows);
+/// Writes the CSV of a run's trace to path (temporary file, then rename).
+void write_trajectory_csv(const std::string& path, const Trace& trace);
 
 /// Writes text to path through a temporary file in the same folder and a rename.
 void write_file_atomic(const std::string& path, std::string_view text);
@@ -40,17 +40,5 @@ void write_file_atomic(const std::string& path, std::string_view text);
 /// The content of summary.json: status (and on failure fail_time, fail_quantity), the metrics with per-joint
 /// values as arrays, and what was run (scenario, controller, model, duration, samples, wall time, ...).
 nlohmann::json summary_json(const Scenario& scenario, const ScenarioResult& result);
-
-#define ISMC_TRAJECTORY_CSV_EXTERN(N)                                                                    \
-  extern template void format_trajectory_csv<N>(std::string&, const std::vector<SimTraceRow<N>>&);       \
-  extern template void write_trajectory_csv<N>(const std::string&, const std::vector<SimTraceRow<N>>&);
-ISMC_TRAJECTORY_CSV_EXTERN(1)
-ISMC_TRAJECTORY_CSV_EXTERN(2)
-ISMC_TRAJECTORY_CSV_EXTERN(3)
-ISMC_TRAJECTORY_CSV_EXTERN(4)
-ISMC_TRAJECTORY_CSV_EXTERN(5)
-ISMC_TRAJECTORY_CSV_EXTERN(6)
-ISMC_TRAJECTORY_CSV_EXTERN(7)
-#undef ISMC_TRAJECTORY_CSV_EXTERN
 
 }  // namespace ismc

@@ -13,6 +13,7 @@
 #include <initializer_list>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -97,6 +98,7 @@ class Field {
   std::string string() const;
   /// A scalar equal to one of choices.
   std::string choice(std::initializer_list<std::string_view> choices) const;
+  std::string choice(std::span<const std::string_view> choices) const;
 
   // ---- fixed-length vectors -------------------------------------------------------------------------------
   /// A list of exactly n finite numbers.

@@ -19,7 +19,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ismc/io/scenario.hpp"
+#include "ismc/run/run.hpp"
+#include "ismc/run/scenario.hpp"
+#include "ismc/run/trace.hpp"
 #include "ismc/link/messages.hpp"
 
 namespace ismc {
@@ -138,9 +140,10 @@ struct PilResult {
 /// naming the field.
 void check_pil_scenario(const Scenario& scenario);
 
-/// The PIL run; csv_path as for run_scenario(). A link failure is thrown (ErrorKind::firmware); a fault the
+/// The PIL run: the simulator's closed loop (sim/closed_loop.hpp) with the target as its sample stage; the
+/// trace, if given, as for run_scenario(). A link failure is thrown (ErrorKind::firmware); a fault the
 /// firmware reports ends the run with status "firmware_fault" and the metrics up to there.
-PilResult run_pil(const Scenario& scenario, const PilOptions& options, const std::string& csv_path = {});
+PilResult run_pil(const Scenario& scenario, const PilOptions& options, Trace* trace = nullptr);
 
 /// summary.json of a PIL run: summary_json() plus "target", "sensors" and "firmware" (frames received and
 /// dropped, faults, instructions_per_step {mean, max} or cycles_per_step, the breakdown).

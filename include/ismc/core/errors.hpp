@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// Errors raised at the border (files, command line, serial link). Each kind maps to its own exit code of
-/// the ismc program (docs/cli.md). The control core never throws; only io/ and the programs do.
+/// the ismc program (docs/cli.md). Host-only (not MCU-safe): the control core never throws; the layers that
+/// meet user input (run, analysis, io, pil and the programs) do.
 
 #include <stdexcept>
 #include <string>

@@ -1,0 +1,97 @@
+#pragma once
+/// @file
+/// A scenario (docs/scenario-format.md): one closed-loop run described as a plant (model, true payload,
+/// friction, eq. (4.1) limits), a controller (a law of the registry, control/registry.hpp, its per-joint
+/// parameters and its nominal payload), a reference trajectory (built and checked when the scenario was made),
+/// the sensor chain of Section 5.2, the simulation options and the output settings. Plain data: io/scenario.hpp
+/// reads one from a file, run/run.hpp runs it.
+
+#include <string>
+#include <variant>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "ismc/control/registry.hpp"
+#include "ismc/model/description.hpp"
+#include "ismc/sim/options.hpp"
+#include "ismc/trajectory/joint_table.hpp"
+
+namespace ismc {
+
+/// The joint reference of any supported joint count (1 to kMaxDof), built when the scenario is loaded.
+using AnyJointTable = std::variant<std::monostate, JointTable<double, 1>, JointTable<double, 2>, JointTable<double, 3>,
+                                   JointTable<double, 4>, JointTable<double, 5>, JointTable<double, 6>,
+                                   JointTable<double, 7>>;
+
+/// One controller parameter as given in the file: per-joint values (a scalar in the file is repeated).
+struct ControllerSetting {
+  std::string name;            ///< key of the controller's descriptor table (control/params.hpp)
+  std::vector<double> values;  ///< one per joint, inside the descriptor's range
+};
+
+/// The reference trajectory, sampled at sim.period over [0, sim.duration].
+struct ScenarioReference {
+  std::string type;        ///< trajectory.type
+  std::string method;      ///< how the joint reference was made, in words (for the summary)
+  AnyJointTable table;     ///< JointTable<double, dof>
+  Eigen::VectorXd q_start;             ///< q_d(0) (rad)
+  double max_position_error = 0.0;     ///< max_k |p_d - FK(q_d)| (m), 0 for joint trajectories
+  double min_singular_value = 0.0;     ///< min_k sigma_min(J_p) (m), Cartesian paths only (else 0)
+  double start_ik_residual = 0.0;      ///< m, when the start came from inverse kinematics
+};
+
+struct ScenarioSensors {
+  bool quantize = false;
+  int adc_bits = 12;
+  Eigen::VectorXd range_min, range_max;  ///< ADC range per joint (rad)
+  bool velocity_from_difference = false;
+  double lowpass_hz = 0.0;
+  int delay_samples = 0;  ///< 0 or 1
+};
+
+struct ScenarioDisturbance {
+  Eigen::VectorXd constant, amplitude, frequency_hz;  ///< per joint (N m, N m, Hz)
+};
+
+struct Scenario {
+  std::string source;       ///< the file (or the name given to parse_scenario)
+  std::string name;         ///< name, default the file's stem
+  std::string description;  ///< free text, may be empty
+
+  // plant
+  std::string model;           ///< plant.model as given (built-in name, file, or "<embedded>")
+  RobotDescription robot;      ///< the plant's model, carrying the true payload
+  bool friction = true;        ///< viscous and Coulomb friction of the model's joints
+  bool actuator_limits = true; ///< clip the command to eq. (4.1)
+
+  // controller
+  ControllerType controller = ControllerType::ismc;
+  std::vector<ControllerSetting> controller_params;  ///< only those given; the rest keep their defaults
+  Payload<double> nominal_payload{};                 ///< the payload the controller's model assumes
+
+  // trajectory and initial state
+  ScenarioReference reference;
+  Eigen::VectorXd initial_q, initial_qd;  ///< the plant's state at t = 0 (rad, rad/s)
+
+  ScenarioSensors sensors;
+
+  // sim
+  double period_s = 1e-3;
+  double substep_s = 1e-3;
+  double duration_s = 0.0;
+  Integrator integrator = Integrator::rk4;
+  double rtol = 1e-9, atol = 1e-10;
+  double stiction_speed = 1e-2;
+  ScenarioDisturbance disturbance;
+
+  // output
+  std::string output_dir;     ///< output.dir, empty if not given
+  bool trajectory_csv = true; ///< output.trajectory_csv
+
+  int dof() const noexcept { return robot.dof(); }
+  /// Number of samples a complete run has: ceil(duration / period) + 1.
+  long expected_samples() const noexcept;
+};
+
+}  // namespace ismc

@@ -1,0 +1,69 @@
+#pragma once
+/// @file
+/// Options and status of a closed-loop run (sim/closed_loop.hpp): the sample period, the integrator, the
+/// plant effects (friction, disturbance, the eq. (4.1) clip), the sensor chain of Section 5.2 and the window of
+/// the DLCC criteria.
+
+#include <cmath>
+#include <limits>
+
+#include "ismc/sim/actuator.hpp"
+#include "ismc/sim/sensors.hpp"
+
+namespace ismc {
+
+enum class Integrator { rk4, dopri5 };
+
+constexpr const char* to_string(Integrator i) noexcept { return i == Integrator::rk4 ? "rk4" : "dopri5"; }
+
+template <int N> struct SimOptions {
+  double period_s = 1e-3;     ///< control sample period T (s)
+  double substep_s = 1e-3;    ///< RK4 step (s), <= period; the period is split into ceil(T / substep) equal steps
+  double duration_s = 1.0;    ///< simulated time (s)
+  Integrator integrator = Integrator::rk4;
+  double dopri_rtol = 1e-9;   ///< Dormand-Prince relative tolerance
+  double dopri_atol = 1e-10;  ///< Dormand-Prince absolute tolerance (rad, rad/s)
+  bool actuator_limits = true;   ///< clip the command to eq. (4.1)
+  bool friction = true;          ///< viscous and Coulomb friction of the model's joints
+  double stiction_speed = 1e-2;  ///< Coulomb regularisation speed (rad/s)
+  Disturbance<double, N> disturbance{};
+  SensorOptions<double, N> sensors{};
+  double window_start_s = 0.0;  ///< window of the DLCC criteria (metrics.hpp)
+  double window_end_s = std::numeric_limits<double>::infinity();
+};
+
+enum class SimStatus {
+  ok,
+  invalid_options,
+  non_finite_state,
+  non_finite_torque,
+  controller_error,
+  singular_mass_matrix,
+  firmware_fault,  ///< a processor-in-the-loop target stopped the run with a fault (pil/pil.hpp)
+};
+
+constexpr const char* to_string(SimStatus s) noexcept {
+  switch (s) {
+    case SimStatus::ok: return "ok";
+    case SimStatus::invalid_options: return "invalid_options";
+    case SimStatus::non_finite_state: return "non_finite_state";
+    case SimStatus::non_finite_torque: return "non_finite_torque";
+    case SimStatus::controller_error: return "controller_error";
+    case SimStatus::singular_mass_matrix: return "singular_mass_matrix";
+    case SimStatus::firmware_fault: return "firmware_fault";
+  }
+  return "unknown";
+}
+
+/// Checks the options; returns an empty string or what is wrong.
+template <int N> const char* check_options(const SimOptions<N>& o) noexcept {
+  if (!(o.period_s > 0) || !std::isfinite(o.period_s)) return "sim.period must be a finite number > 0 s";
+  if (!(o.substep_s > 0) || !std::isfinite(o.substep_s)) return "sim.substep must be a finite number > 0 s";
+  if (o.substep_s > o.period_s * (1 + 1e-12)) return "sim.substep must not be longer than sim.period";
+  if (!(o.duration_s >= 0) || !std::isfinite(o.duration_s)) return "sim.duration must be a finite number >= 0 s";
+  if (!(o.dopri_rtol > 0) || !(o.dopri_atol > 0)) return "dopri tolerances must be > 0";
+  if (!(o.stiction_speed > 0)) return "stiction speed must be > 0";
+  return "";
+}
+
+}  // namespace ismc
