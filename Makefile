@@ -5,18 +5,25 @@ BUILD := build
 BUILD_ASAN := build-asan
 CMAKE_FLAGS ?=
 
-.PHONY: all deps build demo test test-release test-asan bench clean firmware
+.PHONY: all deps configure build program demo test test-release test-asan bench clean firmware
 
 all: build
 
 deps:
 	@scripts/install-deps
 
-build: deps
+configure: deps
 	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS) >/dev/null
+
+# Everything: the library, the program, the tests and the benchmarks.
+build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
-demo: build
+# The program alone (what the demo runs): no test or benchmark is compiled for it.
+program: configure
+	@cmake --build $(BUILD) -j $(JOBS) --target ismc
+
+demo: program
 	@scripts/demo $(BUILD)/bin/ismc out
 
 # The Cortex-M3 images (firmware/, a separate CMake project with the cross toolchain) and their sizes.
@@ -29,14 +36,18 @@ firmware: deps
 	@cmake --build $(FIRMWARE_BUILD) -j $(JOBS) >/dev/null
 	@arm-none-eabi-size $(FIRMWARE_BUILD)/ismc-lpc1768.elf $(FIRMWARE_BUILD)/ismc-mps2.elf
 
-# Release tests, then the same tests under AddressSanitizer and UndefinedBehaviorSanitizer.
+# Release tests, then the same tests under AddressSanitizer and UndefinedBehaviorSanitizer. The sanitizer tree
+# is compiled at -O1 with line tables only (-g1): the checks are the same, the compile time about half of -O2 -g
+# (docs/PERFORMANCE.md, "Build time").
+ASAN_CXX_FLAGS := -O1 -g1 -DNDEBUG
 test: test-release test-asan
 
 test-release: build firmware
 	@ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
 test-asan: deps firmware
-	@cmake -S . -B $(BUILD_ASAN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DISMC_SANITIZE=ON -DISMC_BUILD_BENCH=OFF $(CMAKE_FLAGS) >/dev/null
+	@cmake -S . -B $(BUILD_ASAN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$(ASAN_CXX_FLAGS)" \
+	  -DISMC_SANITIZE=ON -DISMC_BUILD_BENCH=OFF $(CMAKE_FLAGS) >/dev/null
 	@cmake --build $(BUILD_ASAN) -j $(JOBS)
 	@ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:abort_on_error=1 \
 	 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \

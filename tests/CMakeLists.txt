@@ -26,3 +26,9 @@ foreach(dir ${ISMC_TEST_DIRS})
   add_dependencies(test_${name} ismc)
   gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
+
+# The folders form layers without a cycle, and docs/architecture/layers.dot is the picture of the includes.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME Architecture.Layers
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-layers --dot
+                 ${PROJECT_SOURCE_DIR}/docs/architecture/layers.dot)
