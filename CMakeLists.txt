@@ -41,6 +41,9 @@ file(GLOB_RECURSE ISMC_HOST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 add_library(ismc_host STATIC ${ISMC_HOST_SOURCES})
 target_link_libraries(ismc_host PUBLIC ismc_core yaml-cpp nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_options(ismc_host PRIVATE ${ISMC_WARNINGS})
+# The double dynamics and kinematics kernels are compiled once, in the library (src/dynamics/instantiate.cpp);
+# everything that links it calls them instead of compiling them again.
+target_compile_definitions(ismc_host PUBLIC ISMC_EXTERN_TEMPLATES=1)
 
 file(GLOB ISMC_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/ismc/*.cpp)
 add_executable(ismc ${ISMC_APP_SOURCES})

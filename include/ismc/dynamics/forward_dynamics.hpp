@@ -26,3 +26,22 @@ Status forward_dynamics(const Model<S, N>& model, Data<S, N>& data, const VecN<S
 }
 
 }  // namespace ismc
+
+// On the host, the double kernels of 1 to 7 joints are compiled once, in the library
+// (src/dynamics/instantiate.cpp), not in every file that calls them (build time, docs/PERFORMANCE.md).
+#if defined(ISMC_EXTERN_TEMPLATES)
+namespace ismc {
+#define ISMC_EXTERN_FORWARD_DYNAMICS(N) \
+  extern template Status forward_dynamics<double, N>(const Model<double, N>&, Data<double, N>&,             \
+                                                     const VecN<double, N>&, const VecN<double, N>&,         \
+                                                     const VecN<double, N>&) noexcept;
+ISMC_EXTERN_FORWARD_DYNAMICS(1)
+ISMC_EXTERN_FORWARD_DYNAMICS(2)
+ISMC_EXTERN_FORWARD_DYNAMICS(3)
+ISMC_EXTERN_FORWARD_DYNAMICS(4)
+ISMC_EXTERN_FORWARD_DYNAMICS(5)
+ISMC_EXTERN_FORWARD_DYNAMICS(6)
+ISMC_EXTERN_FORWARD_DYNAMICS(7)
+#undef ISMC_EXTERN_FORWARD_DYNAMICS
+}  // namespace ismc
+#endif

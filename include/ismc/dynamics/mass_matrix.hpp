@@ -84,3 +84,22 @@ const MatN<S, N>& mass_matrix(const Model<S, N>& model, Data<S, N>& data, const 
 }
 
 }  // namespace ismc
+
+// On the host, the double kernels of 1 to 7 joints are compiled once, in the library
+// (src/dynamics/instantiate.cpp), not in every file that calls them (build time, docs/PERFORMANCE.md).
+#if defined(ISMC_EXTERN_TEMPLATES)
+namespace ismc {
+#define ISMC_EXTERN_MASS_MATRIX(N) \
+  extern template void detail::mass_matrix_cached<double, N>(const Model<double, N>&, Data<double, N>&) noexcept; \
+  extern template const MatN<double, N>& mass_matrix<double, N>(const Model<double, N>&, Data<double, N>&,        \
+                                                                const VecN<double, N>&) noexcept;
+ISMC_EXTERN_MASS_MATRIX(1)
+ISMC_EXTERN_MASS_MATRIX(2)
+ISMC_EXTERN_MASS_MATRIX(3)
+ISMC_EXTERN_MASS_MATRIX(4)
+ISMC_EXTERN_MASS_MATRIX(5)
+ISMC_EXTERN_MASS_MATRIX(6)
+ISMC_EXTERN_MASS_MATRIX(7)
+#undef ISMC_EXTERN_MASS_MATRIX
+}  // namespace ismc
+#endif

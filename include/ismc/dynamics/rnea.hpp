@@ -189,3 +189,22 @@ const VecN<S, N>& rnea(const Model<S, N>& model, Data<S, N>& data, const VecN<S,
 }
 
 }  // namespace ismc
+
+// On the host, the double kernels of 1 to 7 joints are compiled once, in the library
+// (src/dynamics/instantiate.cpp), not in every file that calls them (build time, docs/PERFORMANCE.md).
+#if defined(ISMC_EXTERN_TEMPLATES)
+namespace ismc {
+#define ISMC_EXTERN_RNEA(N) \
+  extern template const VecN<double, N>& detail::rnea_impl<double, N>(                                       \
+      const Model<double, N>&, Data<double, N>&, const VecN<double, N>&, const VecN<double, N>&,                \
+      const VecN<double, N>&, double, const Vec6<double>*) noexcept;
+ISMC_EXTERN_RNEA(1)
+ISMC_EXTERN_RNEA(2)
+ISMC_EXTERN_RNEA(3)
+ISMC_EXTERN_RNEA(4)
+ISMC_EXTERN_RNEA(5)
+ISMC_EXTERN_RNEA(6)
+ISMC_EXTERN_RNEA(7)
+#undef ISMC_EXTERN_RNEA
+}  // namespace ismc
+#endif

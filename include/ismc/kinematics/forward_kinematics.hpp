@@ -52,3 +52,23 @@ const Pose<S>& forward_kinematics(const Model<S, N>& model, Data<S, N>& data, co
 }
 
 }  // namespace ismc
+
+// On the host, the double kernels of 1 to 7 joints are compiled once, in the library
+// (src/dynamics/instantiate.cpp), not in every file that calls them (build time, docs/PERFORMANCE.md).
+#if defined(ISMC_EXTERN_TEMPLATES)
+namespace ismc {
+#define ISMC_EXTERN_FORWARD_KINEMATICS(N) \
+  extern template void detail::update_joint_rotations<double, N>(const Model<double, N>&, Data<double, N>&,  \
+                                                                 const VecN<double, N>&) noexcept;         \
+  extern template const Pose<double>& forward_kinematics<double, N>(const Model<double, N>&, Data<double, N>&, \
+                                                                    const VecN<double, N>&) noexcept;
+ISMC_EXTERN_FORWARD_KINEMATICS(1)
+ISMC_EXTERN_FORWARD_KINEMATICS(2)
+ISMC_EXTERN_FORWARD_KINEMATICS(3)
+ISMC_EXTERN_FORWARD_KINEMATICS(4)
+ISMC_EXTERN_FORWARD_KINEMATICS(5)
+ISMC_EXTERN_FORWARD_KINEMATICS(6)
+ISMC_EXTERN_FORWARD_KINEMATICS(7)
+#undef ISMC_EXTERN_FORWARD_KINEMATICS
+}  // namespace ismc
+#endif

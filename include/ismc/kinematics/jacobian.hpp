@@ -46,3 +46,21 @@ const Vec6<S>& jacobian_dot_times_qdot(const Model<S, N>& model, Data<S, N>& dat
 }
 
 }  // namespace ismc
+
+// On the host, the double kernels of 1 to 7 joints are compiled once, in the library
+// (src/dynamics/instantiate.cpp), not in every file that calls them (build time, docs/PERFORMANCE.md).
+#if defined(ISMC_EXTERN_TEMPLATES)
+namespace ismc {
+#define ISMC_EXTERN_JACOBIAN(N) \
+  extern template const Mat6N<double, N>& jacobian<double, N>(const Model<double, N>&, Data<double, N>&,      \
+                                                              const VecN<double, N>&) noexcept;
+ISMC_EXTERN_JACOBIAN(1)
+ISMC_EXTERN_JACOBIAN(2)
+ISMC_EXTERN_JACOBIAN(3)
+ISMC_EXTERN_JACOBIAN(4)
+ISMC_EXTERN_JACOBIAN(5)
+ISMC_EXTERN_JACOBIAN(6)
+ISMC_EXTERN_JACOBIAN(7)
+#undef ISMC_EXTERN_JACOBIAN
+}  // namespace ismc
+#endif
