@@ -11,7 +11,8 @@
 
 #include "commands.hpp"
 #include "ismc/io/errors.hpp"
-#include "ismc/io/report.hpp"
+#include "ismc/reproduce/reproduce.hpp"
+#include "ismc/run/parallel.hpp"
 
 namespace ismc::app {
 
@@ -30,12 +31,12 @@ void run_reproduce(const ReproduceArgs& a) {
   o.examples = a.examples;
   o.threads = a.threads;
   o.progress = ::isatty(STDERR_FILENO) == 1;
-  report::install_interrupt_handler();
+  install_interrupt_handler();
   try {
     const ReproduceSummary s = reproduce_paper(o);
     std::printf("wrote %s and %s (%d figures, %d data files) in %.1f s\n", s.markdown.c_str(), s.html.c_str(),
                 s.figures, s.csv_files, s.seconds);
-  } catch (const report::Interrupted&) {
+  } catch (const Interrupted&) {
     // The staging folder is gone by now (its destructor ran); end as the signal would have.
     std::fprintf(stderr, "\nismc: reproduce interrupted; no report written\n");
     std::fflush(stderr);

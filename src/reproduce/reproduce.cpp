@@ -1,17 +1,17 @@
 // `ismc reproduce`: the runs and DLCC searches (in parallel), the sections of the report, the figures, and
 // the report files written into a staging folder that replaces the target at the end (docs/reproduction.md).
-#include <unistd.h>
+#include "ismc/reproduce/reproduce.hpp"
 
 #include <chrono>
-#include <thread>
 #include <cstdio>
-#include <mutex>
+#include <functional>
 #include <stdexcept>
+#include <thread>
 
 #include <fmt/format.h>
 
 #include "ismc/io/errors.hpp"
-#include "ismc/io/report.hpp"
+#include "ismc/run/parallel.hpp"
 #include "reproduce_internal.hpp"
 
 namespace ismc {
@@ -80,6 +80,22 @@ Scenario with_payload_mass(const Scenario& sc, double kg) {
   return s;
 }
 
+/// One job of the report (a run, a DLCC search, a figure) with the label its progress line shows.
+struct Task {
+  std::string label;
+  std::function<void()> run;
+};
+
+/// Runs the tasks on the host's pool (run/parallel.hpp), with a progress line on stderr when asked.
+void run_tasks(const std::vector<Task>& tasks, int threads, bool progress) {
+  const auto show = [&](std::size_t done, std::size_t total, std::size_t index) {
+    std::fprintf(stderr, "\rreproduce: %3zu/%zu %-60.60s", done, total, tasks[index].label.c_str());
+    std::fflush(stderr);
+  };
+  run_parallel(
+      tasks.size(), threads, [&](std::size_t k, int) { tasks[k].run(); },
+      progress ? ParallelProgress(show) : ParallelProgress());
+}
 
 }  // namespace
 
@@ -235,7 +251,7 @@ void compute(Results& r, const fs::path& scratch, int threads, bool progress) {
     searches.push_back({"ptp_no_armature/ismc", std::move(bare)});
   }
 
-  std::vector<report::Task> tasks;
+  std::vector<Task> tasks;
   for (Search& s : searches) {
     DlccOutcome* out = &r.dlcc.at(s.key);
     const Scenario* sc = &s.scenario;
@@ -244,16 +260,10 @@ void compute(Results& r, const fs::path& scratch, int threads, bool progress) {
   for (Run* run : {&r.tl_smc, &r.tl_ismc, &r.ptp_ismc, &r.ptp_smc, &r.track_ismc, &r.track_on_path})
     tasks.push_back({"run " + run->key, [run, &scratch] { run_traced(*run, scratch); }});
 
-  std::mutex mu;
-  const auto show = [&](int done, int total, const std::string& label) {
-    if (!progress) return;
-    std::fprintf(stderr, "\rreproduce: %3d/%d %-60.60s", done, total, label.c_str());
-    std::fflush(stderr);
-  };
-  report::run_tasks(tasks, threads, show);
+  run_tasks(tasks, threads, progress);
 
   // The ISMC cases at their computed capacity (Fig. 17 shows the control inputs at the DLCC).
-  std::vector<report::Task> second;
+  std::vector<Task> second;
   const auto capacity = [](const DlccOutcome& o) {
     return o.computed && o.result.bracketed && !o.result.zero_payload_fails && o.result.dlcc_kg > 0.0;
   };
@@ -266,13 +276,13 @@ void compute(Results& r, const fs::path& scratch, int threads, bool progress) {
         Run{"iust6r_track_ismc_at_dlcc", with_payload_mass(r.track_file, t.result.dlcc_kg), {}, {}, false};
     second.push_back({"run " + r.track_at_dlcc.key, [&r, &scratch] { run_traced(r.track_at_dlcc, scratch); }});
   }
-  report::run_tasks(second, threads, show);
+  run_tasks(second, threads, progress);
   if (progress) std::fprintf(stderr, "\r%-80s\r", "");
   r.compute_s = seconds_since(t0);
 }
 
 void draw_figures(Context& ctx, const fs::path& gnuplot, const std::string& terminal, int threads, bool progress) {
-  std::vector<report::Task> tasks;
+  std::vector<Task> tasks;
   for (const Figure& f : ctx.figures) {
     const fs::path png(f.png);
     const fs::path script = fs::path("figures") / "gnuplot" / (png.stem().string() + ".gp");
@@ -280,12 +290,7 @@ void draw_figures(Context& ctx, const fs::path& gnuplot, const std::string& term
     const fs::path root = ctx.root;
     tasks.push_back({"figure " + f.png, [gnuplot, script, root, png] { report::run_gnuplot(gnuplot, script, root, png); }});
   }
-  const auto show = [&](int done, int total, const std::string& label) {
-    if (!progress) return;
-    std::fprintf(stderr, "\rreproduce: %3d/%d %-60.60s", done, total, label.c_str());
-    std::fflush(stderr);
-  };
-  report::run_tasks(tasks, threads, show);
+  run_tasks(tasks, threads, progress);
   if (progress) std::fprintf(stderr, "\r%-80s\r", "");
 }
 
@@ -311,7 +316,7 @@ ReproduceSummary reproduce_paper(const ReproduceOptions& options) {
   const int threads = options.threads > 0 ? options.threads
                                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   compute(r, scratch, threads, options.progress);
-  report::check_interrupted();
+  check_interrupted();
 
   Context ctx;
   ctx.root = out.path();
@@ -335,7 +340,7 @@ ReproduceSummary reproduce_paper(const ReproduceOptions& options) {
   section_tracking(ctx, r);
   section_dlcc_table(ctx, r);
   section_differences(ctx, r);
-  report::check_interrupted();
+  check_interrupted();
 
   const auto t_fig = Clock::now();
   draw_figures(ctx, gnuplot, terminal, threads, options.progress);

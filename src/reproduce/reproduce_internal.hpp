@@ -8,8 +8,11 @@
 #include <vector>
 
 #include "ismc/analysis/dlcc.hpp"
-#include "ismc/io/report.hpp"
+#include "ismc/io/csv_read.hpp"
+#include "ismc/io/document.hpp"
+#include "ismc/io/gnuplot.hpp"
 #include "ismc/io/scenario.hpp"
+#include "ismc/io/staged_directory.hpp"
 
 namespace ismc::reproduce {
 

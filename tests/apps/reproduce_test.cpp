@@ -1,7 +1,7 @@
 // `ismc reproduce` as a user runs it (the built program, ISMC_BINARY): the report, every figure and data file
 // it names, the tables against their CSVs, the paper's numbers, the embedded figures, Table 3 against an
-// independent `ismc simulate` run, and the failure modes (no gnuplot, a foreign folder, an interrupt), plus
-// the building blocks of io/report.hpp (base64 against RFC 4648, tables, the staged output folder).
+// independent `ismc simulate` run, and the failure modes (no gnuplot, a foreign folder, an interrupt). The
+// building blocks have their own tests beside io/ (text_format, document, csv_read, gnuplot, staged_directory).
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -20,7 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ismc/io/errors.hpp"
-#include "ismc/io/report.hpp"
+#include "ismc/io/staged_directory.hpp"
 
 namespace {
 
@@ -437,66 +437,6 @@ TEST_F(ReproduceFailure, AnInterruptedRunLeavesNoReport) {
   EXPECT_EQ(p.signal, SIGINT) << "exit " << p.code << ": " << p.err;
   EXPECT_FALSE(fs::exists(out));
   EXPECT_TRUE(leftovers(out).empty());
-}
-
-// ---- building blocks ----------------------------------------------------------------------------------------
-
-TEST(ReportBase64, Rfc4648TestVectors) {
-  using ismc::report::base64_encode;
-  EXPECT_EQ(base64_encode(""), "");
-  EXPECT_EQ(base64_encode("f"), "Zg==");
-  EXPECT_EQ(base64_encode("fo"), "Zm8=");
-  EXPECT_EQ(base64_encode("foo"), "Zm9v");
-  EXPECT_EQ(base64_encode("foob"), "Zm9vYg==");
-  EXPECT_EQ(base64_encode("fooba"), "Zm9vYmE=");
-  EXPECT_EQ(base64_encode("foobar"), "Zm9vYmFy");
-  const std::string all = [] {
-    std::string s;
-    for (int i = 0; i < 256; ++i) s.push_back(static_cast<char>(i));
-    return s;
-  }();
-  EXPECT_EQ(decode_base64(base64_encode(all)), all);
-}
-
-TEST(ReportTable, MarkdownShowsRoundedNumbersAndCsvKeepsThemExactly) {
-  using ismc::report::Cell;
-  ismc::report::Table t;
-  t.header = {"name", "value"};
-  t.rows.push_back({Cell::str("a|b"), Cell::num(0.1 + 0.2, 4)});
-  t.rows.push_back({Cell::str("with, comma"), Cell::num(2.5e-5, 4)});
-  EXPECT_EQ(t.markdown(), "| name | value |\n|---|---:|\n| a\\|b | 0.3000 |\n| with, comma | 2.50e-05 |\n");
-  EXPECT_EQ(t.csv(), "name,value\na|b,0.30000000000000004\n\"with, comma\",2.5e-05\n");
-}
-
-TEST(ReportStagedDirectory, ReplacesOnlyItsOwnReportsAndCleansUp) {
-  const fs::path base = fs::temp_directory_path() / ("ismc_staged_" + std::to_string(::getpid()));
-  fs::remove_all(base);
-  fs::create_directories(base);
-  const fs::path target = base / "out";
-  {
-    ismc::report::StagedDirectory s(target);  // never committed: nothing stays
-    std::ofstream(s.path() / "x.txt") << "x";
-  }
-  EXPECT_FALSE(fs::exists(target));
-  EXPECT_TRUE(leftovers(target).empty());
-  {
-    ismc::report::StagedDirectory s(target);
-    std::ofstream(s.path() / "first.txt") << "1";
-    s.commit();
-  }
-  EXPECT_TRUE(fs::exists(target / "first.txt"));
-  {
-    ismc::report::StagedDirectory s(target);  // an earlier report: replaced
-    std::ofstream(s.path() / "second.txt") << "2";
-    s.commit();
-  }
-  EXPECT_FALSE(fs::exists(target / "first.txt"));
-  EXPECT_TRUE(fs::exists(target / "second.txt"));
-  EXPECT_TRUE(leftovers(target).empty());
-  fs::remove(target / ismc::report::kReportMark);  // now a folder of someone else's
-  EXPECT_THROW(ismc::report::StagedDirectory{target}, ismc::InputError);
-  EXPECT_TRUE(fs::exists(target / "second.txt"));
-  fs::remove_all(base);
 }
 
 }  // namespace

@@ -1,20 +1,17 @@
-// The report's output folder (built beside the target, then renamed over it), parallel tasks and the
-// interrupt flag (io/report.hpp).
-#include <signal.h>
-#include <stdlib.h>
-#include <unistd.h>
+// The report's output folder, built beside the target and then renamed over it, and the file helpers
+// (io/staged_directory.hpp).
+#include "ismc/io/staged_directory.hpp"
 
-#include <atomic>
+#include <stdlib.h>
+
 #include <cerrno>
 #include <cstring>
-#include <exception>
-#include <mutex>
-#include <thread>
+#include <fstream>
+#include <sstream>
 
 #include <fmt/format.h>
 
 #include "ismc/io/errors.hpp"
-#include "ismc/io/report.hpp"
 
 namespace ismc::report {
 
@@ -40,11 +37,6 @@ fs::path make_temp_dir(const std::string& prefix) {
     throw InputError(ErrorKind::output, fmt::format("cannot create {}: {}", tmpl, std::strerror(errno)));
   return fs::path(tmpl);
 }
-
-std::atomic<bool> g_interrupted{false};
-static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler needs a lock-free flag");
-
-extern "C" void on_interrupt(int) { g_interrupted.store(true); }
 
 }  // namespace
 
@@ -99,54 +91,22 @@ void StagedDirectory::commit() {
   if (!old.empty()) fs::remove_all(old, ec);
 }
 
-void run_tasks(std::vector<Task>& tasks, int threads,
-               const std::function<void(int, int, const std::string&)>& progress) {
-  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  threads = std::min<int>(threads, static_cast<int>(std::max<std::size_t>(1, tasks.size())));
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> failed{false};
-  std::mutex mu;
-  std::exception_ptr first;
-  int done = 0;
-  const int total = static_cast<int>(tasks.size());
-  const auto worker = [&] {
-    while (true) {
-      const std::size_t k = next.fetch_add(1);
-      if (k >= tasks.size() || failed.load() || interrupted()) return;
-      try {
-        tasks[k].run();
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(mu);
-        if (!first) first = std::current_exception();
-        failed.store(true);
-        return;
-      }
-      const std::lock_guard<std::mutex> lock(mu);
-      ++done;
-      if (progress) progress(done, total, tasks[k].label);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
-  if (first) std::rethrow_exception(first);
-  check_interrupted();
+void write_text(const fs::path& path, std::string_view text) {
+  std::error_code ec;
+  if (path.has_parent_path()) fs::create_directories(path.parent_path(), ec);
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  if (f) f.write(text.data(), static_cast<std::streamsize>(text.size()));
+  f.close();
+  if (!f) throw InputError(ErrorKind::output, fmt::format("cannot write {}", path.string()));
 }
 
-bool interrupted() noexcept { return g_interrupted.load(); }
-
-void install_interrupt_handler() noexcept {
-  struct sigaction sa {};
-  sa.sa_handler = on_interrupt;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = 0;
-  ::sigaction(SIGINT, &sa, nullptr);
-  ::sigaction(SIGTERM, &sa, nullptr);
-}
-
-void check_interrupted() {
-  if (interrupted()) throw Interrupted();
+std::string read_bytes(const fs::path& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InputError(ErrorKind::output, fmt::format("cannot read {}", path.string()));
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  if (f.bad()) throw InputError(ErrorKind::output, fmt::format("cannot read {}", path.string()));
+  return ss.str();
 }
 
 }  // namespace ismc::report

@@ -1,4 +1,6 @@
-// gnuplot for the report figures: finding it, writing a script for a Figure, running it (io/report.hpp).
+// gnuplot for the report figures: finding it, writing a script for a Figure, running it (io/gnuplot.hpp).
+#include "ismc/io/gnuplot.hpp"
+
 #include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -10,7 +12,6 @@
 #include <fmt/format.h>
 
 #include "ismc/io/errors.hpp"
-#include "ismc/io/report.hpp"
 
 namespace ismc::report {
 

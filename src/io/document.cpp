@@ -1,109 +1,16 @@
-// Report building blocks: numbers, base64, tables, CSV and the Markdown/HTML document (io/report.hpp).
-#include "ismc/io/report.hpp"
+// The report document: tables, figure data and the Markdown/HTML rendering (io/document.hpp).
+#include "ismc/io/document.hpp"
 
 #include <algorithm>
-#include <cmath>
-#include <cstdlib>
-#include <fstream>
-#include <sstream>
 
 #include <fmt/format.h>
 
-#include "ismc/io/errors.hpp"
+#include "ismc/io/staged_directory.hpp"
+#include "ismc/io/text_format.hpp"
 
 namespace ismc::report {
 
 namespace fs = std::filesystem;
-
-// ---- numbers ----------------------------------------------------------------------------------------------
-
-std::string exact_number(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  return fmt::format("{}", v);
-}
-
-std::string rounded_number(double v, int decimals) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  if (decimals < 0) decimals = 0;
-  const double a = std::abs(v);
-  // Below 10^-(decimals-1) the fixed form keeps fewer than two significant digits: print 3 of them instead.
-  if (a != 0.0 && (a < std::min(1.0, std::pow(10.0, 1 - decimals)) || a >= 1e9)) return fmt::format("{:.2e}", v);
-  return fmt::format("{:.{}f}", v, decimals);
-}
-
-// ---- base64 and escaping ---------------------------------------------------------------------------------
-
-std::string base64_encode(std::string_view bytes) {
-  static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((bytes.size() + 2) / 3 * 4);
-  std::size_t i = 0;
-  const auto byte = [&](std::size_t k) { return static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[k])); };
-  for (; i + 3 <= bytes.size(); i += 3) {
-    const std::uint32_t w = byte(i) << 16 | byte(i + 1) << 8 | byte(i + 2);
-    out += kAlphabet[w >> 18 & 63];
-    out += kAlphabet[w >> 12 & 63];
-    out += kAlphabet[w >> 6 & 63];
-    out += kAlphabet[w & 63];
-  }
-  const std::size_t rest = bytes.size() - i;
-  if (rest == 1) {
-    const std::uint32_t w = byte(i) << 16;
-    out += kAlphabet[w >> 18 & 63];
-    out += kAlphabet[w >> 12 & 63];
-    out += "==";
-  } else if (rest == 2) {
-    const std::uint32_t w = byte(i) << 16 | byte(i + 1) << 8;
-    out += kAlphabet[w >> 18 & 63];
-    out += kAlphabet[w >> 12 & 63];
-    out += kAlphabet[w >> 6 & 63];
-    out += '=';
-  }
-  return out;
-}
-
-std::string html_escape(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  for (const char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
-std::string inline_markdown_to_html(std::string_view text) {
-  std::string out;
-  bool bold = false;
-  std::size_t i = 0;
-  while (i < text.size()) {
-    if (text[i] == '`') {
-      const std::size_t end = text.find('`', i + 1);
-      if (end != std::string_view::npos) {
-        out += "<code>" + html_escape(text.substr(i + 1, end - i - 1)) + "</code>";
-        i = end + 1;
-        continue;
-      }
-    }
-    if (text.compare(i, 2, "**") == 0) {
-      out += bold ? "</strong>" : "<strong>";
-      bold = !bold;
-      i += 2;
-      continue;
-    }
-    out += html_escape(text.substr(i, 1));
-    ++i;
-  }
-  if (bold) out += "</strong>";
-  return out;
-}
 
 // ---- tables ------------------------------------------------------------------------------------------------
 
@@ -218,69 +125,6 @@ std::string Columns::csv() const {
     out += '\n';
   }
   return out;
-}
-
-const std::vector<double>& CsvData::column(std::string_view name) const {
-  for (std::size_t j = 0; j < names.size(); ++j)
-    if (names[j] == name) return columns[j];
-  throw InputError(ErrorKind::bad_file, fmt::format("CSV data: no column '{}'", name));
-}
-
-bool CsvData::has(std::string_view name) const noexcept {
-  for (const std::string& n : names)
-    if (n == name) return true;
-  return false;
-}
-
-CsvData read_numeric_csv(const fs::path& path) {
-  const std::string text = read_bytes(path);
-  CsvData d;
-  std::size_t pos = 0;
-  long line = 0;
-  const auto next_line = [&](std::string_view& out) {
-    if (pos >= text.size()) return false;
-    std::size_t end = text.find('\n', pos);
-    if (end == std::string::npos) end = text.size();
-    out = std::string_view(text).substr(pos, end - pos);
-    if (!out.empty() && out.back() == '\r') out.remove_suffix(1);
-    pos = end + 1;
-    ++line;
-    return true;
-  };
-  std::string_view l;
-  if (!next_line(l)) throw InputError(ErrorKind::bad_file, fmt::format("{}: empty CSV file", path.string()));
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = l.find(',', start);
-    d.names.emplace_back(l.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-  d.columns.resize(d.names.size());
-  std::string cell;
-  while (next_line(l)) {
-    if (l.empty()) continue;
-    std::size_t j = 0, s = 0;
-    while (j < d.names.size()) {
-      const std::size_t comma = l.find(',', s);
-      const std::string_view f = l.substr(s, comma == std::string_view::npos ? std::string_view::npos : comma - s);
-      double v = std::nan("");
-      if (!f.empty()) {
-        cell.assign(f);
-        char* end = nullptr;
-        v = std::strtod(cell.c_str(), &end);
-        if (end == cell.c_str() || *end != '\0')
-          throw InputError(ErrorKind::bad_file, fmt::format("{}:{}: column {} ('{}'): expected a number, found '{}'",
-                                                            path.string(), line, j + 1, d.names[j], cell));
-      }
-      d.columns[j].push_back(v);
-      ++j;
-      if (comma == std::string_view::npos) break;
-      s = comma + 1;
-    }
-    for (; j < d.names.size(); ++j) d.columns[j].push_back(std::nan(""));
-  }
-  return d;
 }
 
 // ---- documents --------------------------------------------------------------------------------------------
@@ -401,26 +245,6 @@ std::string Document::html(const fs::path& root, std::string_view title) const {
     }
   }
   return out + "</body>\n</html>\n";
-}
-
-// ---- files ------------------------------------------------------------------------------------------------
-
-void write_text(const fs::path& path, std::string_view text) {
-  std::error_code ec;
-  if (path.has_parent_path()) fs::create_directories(path.parent_path(), ec);
-  std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  if (f) f.write(text.data(), static_cast<std::streamsize>(text.size()));
-  f.close();
-  if (!f) throw InputError(ErrorKind::output, fmt::format("cannot write {}", path.string()));
-}
-
-std::string read_bytes(const fs::path& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw InputError(ErrorKind::output, fmt::format("cannot read {}", path.string()));
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  if (f.bad()) throw InputError(ErrorKind::output, fmt::format("cannot read {}", path.string()));
-  return ss.str();
 }
 
 }  // namespace ismc::report
