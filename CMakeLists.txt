@@ -30,6 +30,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
+find_package(TBB REQUIRED)
 
 # Header-only core: model, kinematics, dynamics, control. Usable on the host and the microcontroller.
 add_library(ismc_core INTERFACE)
@@ -40,6 +41,7 @@ target_link_libraries(ismc_core INTERFACE Eigen3::Eigen)
 file(GLOB_RECURSE ISMC_HOST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(ismc_host STATIC ${ISMC_HOST_SOURCES})
 target_link_libraries(ismc_host PUBLIC ismc_core yaml-cpp nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(ismc_host PRIVATE TBB::tbb)  # the host's thread pool (run/parallel.hpp)
 target_compile_options(ismc_host PRIVATE ${ISMC_WARNINGS})
 
 file(GLOB ISMC_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/ismc/*.cpp)

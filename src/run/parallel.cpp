@@ -1,4 +1,4 @@
-// The host's thread pool and the interrupt flag (run/parallel.hpp).
+// The host's thread pool on oneTBB, and the interrupt flag (run/parallel.hpp).
 #include "ismc/run/parallel.hpp"
 
 #include <signal.h>
@@ -6,8 +6,13 @@
 #include <algorithm>
 #include <atomic>
 #include <mutex>
+#include <optional>
 #include <thread>
-#include <vector>
+
+#include <oneapi/tbb/global_control.h>
+#include <oneapi/tbb/info.h>
+#include <oneapi/tbb/task_arena.h>
+#include <oneapi/tbb/task_group.h>
 
 namespace ismc {
 
@@ -72,10 +77,26 @@ void run_parallel(std::size_t count, int threads, const std::function<void(std::
   Jobs jobs(count, body, progress);
   const int n = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(resolve_threads(threads)),
                                                        std::max<std::size_t>(count, 1)));
-  std::vector<std::thread> pool;
-  for (int w = 1; w < n; ++w) pool.emplace_back([&jobs, w] { jobs.work(w); });
-  jobs.work(0);
-  for (std::thread& t : pool) t.join();
+  if (n == 1) {
+    jobs.work(0);
+    jobs.finish();
+    return;
+  }
+  // oneTBB starts as many workers as the machine has hardware threads; a larger request (e.g. for jobs that
+  // wait on gnuplot processes) raises that limit for the duration of the call.
+  std::optional<tbb::global_control> limit;
+  if (n > tbb::info::default_concurrency()) limit.emplace(tbb::global_control::max_allowed_parallelism, n);
+  tbb::task_arena arena(n);
+  arena.execute([&] {
+    tbb::task_group group;
+    for (int i = 0; i < n; ++i)
+      group.run([&] {
+        // Isolated: while this job waits inside a nested parallel call, its thread takes no other job of
+        // this call, so its slot index is a worker index no other running job has.
+        tbb::this_task_arena::isolate([&] { jobs.work(tbb::this_task_arena::current_thread_index()); });
+      });
+    group.wait();
+  });
   jobs.finish();
 }
 

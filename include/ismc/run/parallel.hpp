@@ -1,7 +1,8 @@
 #pragma once
 /// @file
-/// The host's thread pool: independent jobs (closed-loop runs, gnuplot processes) run on a number of worker
-/// threads, and the SIGINT/SIGTERM flag that stops them between jobs. Host-side.
+/// The host's one thread pool: independent jobs (closed-loop runs, DLCC evaluations, gnuplot processes) run
+/// on oneTBB's worker threads inside a task arena of the requested size, and the SIGINT/SIGTERM flag that
+/// stops them between jobs. Host-side; the interface does not expose oneTBB.
 
 #include <cstddef>
 #include <exception>
