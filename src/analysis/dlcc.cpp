@@ -1,5 +1,5 @@
 // The DLCC search of Section 4 / Fig. 4 (analysis/dlcc.hpp, docs/dlcc.md): criteria evaluated on the
-// per-sample record of run_scenario(), a coarse scan and a P-section of the bracket on a pool of threads.
+// per-sample record of run_scenario(), a coarse scan and a P-section of the bracket on the host's thread pool.
 #include "ismc/analysis/dlcc.hpp"
 
 #include <algorithm>
@@ -8,11 +8,9 @@
 #include <cmath>
 #include <cstddef>
 #include <cstring>
-#include <exception>
 #include <mutex>
 #include <optional>
 #include <string_view>
-#include <thread>
 
 #include <fmt/format.h>
 
@@ -23,6 +21,7 @@
 #include "ismc/control/pd_gravity.hpp"
 #include "ismc/control/smc.hpp"
 #include "ismc/io/errors.hpp"
+#include "ismc/run/parallel.hpp"
 
 namespace ismc {
 
@@ -253,8 +252,9 @@ DlccTrial evaluate_owned(Scenario& sc, double mass, const DlccOptions& o) {
   return judge(sc, r, mass, o);
 }
 
-/// Runs the evaluations of a search on a pool of threads. Worker w calls evaluate(w, mass) only from its own
-/// thread; the only shared state is the result slots (one writer each), the work index and the progress.
+/// Runs the evaluations of a search on the host's pool (run/parallel.hpp). Worker w calls evaluate(w, mass)
+/// only from its own thread; the only shared state is the result slots (one writer each), the stop index and
+/// the progress.
 class Pool {
  public:
   Pool(const DlccEvaluator& evaluate, int threads, const DlccProgressFn& progress)
@@ -265,39 +265,21 @@ class Pool {
   std::vector<std::optional<DlccTrial>> run(const std::vector<double>& masses, const char* phase,
                                             std::size_t extra_after_failure) {
     std::vector<std::optional<DlccTrial>> slots(masses.size());
-    std::atomic<std::size_t> next{0};
     std::atomic<std::size_t> stop{masses.size()};
-    std::exception_ptr error;
-    std::mutex error_mutex;
-    const auto work = [&](int worker) {
-      try {
-        while (true) {
-          const std::size_t i = next.fetch_add(1);
-          if (i >= stop.load()) break;
-          DlccTrial t = evaluate_(worker, masses[i]);
-          t.mass_kg = masses[i];
-          t.phase = phase;
-          if (!t.pass) {
-            const std::size_t s = i + extra_after_failure + 1;
-            std::size_t cur = stop.load();
-            while (s < cur && !stop.compare_exchange_weak(cur, s)) {
-            }
-          }
-          report(t);
-          slots[i] = std::move(t);
+    run_parallel(masses.size(), threads_, [&](std::size_t i, int worker) {
+      if (i >= stop.load()) return;
+      DlccTrial t = evaluate_(worker, masses[i]);
+      t.mass_kg = masses[i];
+      t.phase = phase;
+      if (!t.pass) {
+        const std::size_t s = i + extra_after_failure + 1;
+        std::size_t cur = stop.load();
+        while (s < cur && !stop.compare_exchange_weak(cur, s)) {
         }
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-        stop.store(0);
       }
-    };
-    const int n = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(threads_), masses.size()));
-    std::vector<std::thread> pool;
-    for (int w = 1; w < n; ++w) pool.emplace_back(work, w);
-    work(0);
-    for (std::thread& th : pool) th.join();
-    if (error) std::rethrow_exception(error);
+      report(t);
+      slots[i] = std::move(t);
+    });
     return slots;
   }
 
@@ -334,10 +316,7 @@ class Pool {
   double lo_ = 0.0, hi_ = kInf;
 };
 
-int thread_count(const DlccOptions& o) {
-  const unsigned hw = std::thread::hardware_concurrency();
-  return o.threads > 0 ? o.threads : static_cast<int>(std::max(1U, hw));
-}
+int thread_count(const DlccOptions& o) { return resolve_threads(o.threads); }
 
 }  // namespace
 
