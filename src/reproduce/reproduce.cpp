@@ -80,6 +80,13 @@ Scenario with_payload_mass(const Scenario& sc, double kg) {
   return s;
 }
 
+/// The arm without armature (reflected rotor inertia), plant and controller model alike.
+Scenario without_armature(const Scenario& sc) {
+  Scenario s = sc;
+  for (LinkParams<double>& l : s.robot.links) l.armature = 0.0;
+  return s;
+}
+
 /// One job of the report (a run, a DLCC search, a figure) with the label its progress line shows.
 struct Task {
   std::string label;
@@ -95,6 +102,7 @@ void run_tasks(const std::vector<Task>& tasks, int threads, bool progress) {
   run_parallel(
       tasks.size(), threads, [&](std::size_t k, int) { tasks[k].run(); },
       progress ? ParallelProgress(show) : ParallelProgress());
+  if (progress) std::fprintf(stderr, "\r%-80s\r", "");
 }
 
 }  // namespace
@@ -108,176 +116,93 @@ void run_traced(Run& run, const fs::path& scratch) {
   run.done = true;
 }
 
-void compute_dlcc(DlccOutcome& out, const Scenario& scenario) {
-  try {
-    out.result = find_dlcc(scenario, out.options);
-    out.computed = true;
-  } catch (const std::exception& e) {
-    out.computed = false;
-    out.error = e.what();
-  }
-}
-
-const char* controller_name(ControllerType t) noexcept {
-  switch (t) {
-    case ControllerType::smc: return "SMC";
-    case ControllerType::bl_smc: return "BL-SMC";
-    case ControllerType::ismc: return "ISMC";
-    case ControllerType::ctc: return "CTC";
-    case ControllerType::pd: return "PD";
-  }
-  return "?";
-}
-
-std::string fmt_kg(double kg) { return fmt::format("{:.3f} kg", kg); }
-
-DlccOptions dlcc_options(DlccCriterion c, bool from_path_start) {
-  DlccOptions o;
-  o.criterion = c;
-  o.bound_m = c == DlccCriterion::ptp ? kPtpDelta_m : kTrackBound_m;
-  o.step_kg = 0.1;
-  o.tolerance_kg = 0.001;
-  o.max_kg = 20.0;  // above the static limit of joint 2 at full reach (9.4 kg, docs/models.md) with margin
-  o.extra_steps = 3;
-  o.from_path_start = from_path_start;
-  o.threads = 1;  // the searches themselves run side by side
-  return o;
-}
-
-std::string dlcc_text(const DlccOutcome& o) {
-  if (!o.computed) return "not computed (" + o.error + ")";
-  const DlccResult& r = o.result;
-  if (!r.bracketed) return fmt::format("above {:.3f} kg (every payload up to the scan's end passed)", o.options.max_kg);
-  if (r.zero_payload_fails) return "none (the arm fails the criterion without payload)";
-  return fmt_kg(r.dlcc_kg);
-}
-
-std::string binding_text(const DlccOutcome& o) {
-  if (!o.computed || !o.result.bracketed) return "none";
-  const DlccTrial& b = o.result.binding;
-  std::string s = to_string(b.constraint);
-  for (char& c : s)
-    if (c == '_') c = ' ';
-  if (b.joint > 0) s += fmt::format(", joint {}", b.joint);
-  if (!b.bound.empty()) s += " (" + b.bound + " bound)";
-  s += fmt::format(" at t = {:.3f} s", b.time_s);
-  if (std::isfinite(b.value) && std::isfinite(b.limit) && b.limit > 0)
-    s += fmt::format(", {:.4f} m > {:.4f} m", b.value, b.limit);
-  return s;
-}
-
-std::vector<double> every(const std::vector<double>& v, std::size_t stride) {
-  std::vector<double> out;
-  if (stride == 0) stride = 1;
-  for (std::size_t i = 0; i < v.size(); i += stride) out.push_back(v[i]);
-  if (!v.empty() && (v.size() - 1) % stride != 0) out.push_back(v.back());
-  return out;
-}
-
-std::vector<double> scaled(const std::vector<double>& v, double k) {
-  std::vector<double> out(v);
-  for (double& x : out) x *= k;
-  return out;
-}
-
-Series line(std::string csv, std::string cols, std::string title, std::string colour, double width, int dash) {
-  Series s;
-  s.csv = std::move(csv);
-  s.columns = std::move(cols);
-  s.title = std::move(title);
-  s.colour = std::move(colour);
-  s.width = width;
-  s.dash = dash;
-  return s;
-}
-
 namespace {
 
-void compute(Results& r, const fs::path& scratch, int threads, bool progress) {
-  const auto t0 = Clock::now();
-  r.threads = threads;
+constexpr ControllerType kAllLaws[5] = {ControllerType::smc, ControllerType::bl_smc, ControllerType::ismc,
+                                        ControllerType::ctc, ControllerType::pd};
+
+/// A DLCC search of the report: its outcome is r.dlcc[key], run on `scenario`.
+struct Search {
+  std::string key;
+  Scenario scenario;
+};
+
+std::vector<Search> plan_searches(Results& r) {
+  std::vector<Search> searches;
+  const auto add = [&](const std::string& key, ControllerType c, const DlccOptions& o, Scenario sc) {
+    DlccOutcome& out = r.dlcc[key];
+    out.controller = c;
+    out.options = o;
+    searches.push_back({key, std::move(sc)});
+  };
+  for (const ControllerType c : kAllLaws) {
+    const std::string n = to_string(c);
+    // PTP: the final error at the run's last sample. Tracking: the window opened when the tool first comes
+    // within the bound of the path, and the whole run from the scenario's initial state.
+    add("ptp/" + n, c, dlcc_options(DlccCriterion::ptp, false), with_controller(r.ptp_file, c));
+    add("track_path_start/" + n, c, dlcc_options(DlccCriterion::tracking, true), with_controller(r.track_file, c));
+    add("track_whole/" + n, c, dlcc_options(DlccCriterion::tracking, false), with_controller(r.track_file, c));
+  }
+  // PTP read at the end of the motion instead of at the run's last sample.
+  DlccOptions end_of_motion = dlcc_options(DlccCriterion::ptp, false);
+  end_of_motion.window_end_s = motion_end_s(r.ptp_file);
+  add("ptp_end_of_motion/ismc", ControllerType::ismc, end_of_motion, r.ptp_file);
+  add("track_on_path_whole/ismc", ControllerType::ismc, dlcc_options(DlccCriterion::tracking, false),
+      started_on_path(r.track_file));
+  // The armature (reflected rotor inertia) of iust6r is derived, not published: the same PTP search on the arm
+  // without it measures how much the capacity owes to it.
+  add("ptp_no_armature/ismc", ControllerType::ismc, dlcc_options(DlccCriterion::ptp, false),
+      without_armature(r.ptp_file));
+  return searches;
+}
+
+/// The closed-loop runs of the report and the DLCC searches, side by side.
+void run_first_round(Results& r, const fs::path& scratch, int threads, bool progress) {
   r.tl_smc = Run{"two_link_smc", r.tl_smc_file, {}, {}, false};
   r.tl_ismc = Run{"two_link_ismc", r.tl_ismc_file, {}, {}, false};
   r.ptp_ismc = Run{"iust6r_ptp_ismc", r.ptp_file, {}, {}, false};
   r.ptp_smc = Run{"iust6r_ptp_smc", with_controller(r.ptp_file, ControllerType::smc), {}, {}, false};
   r.track_ismc = Run{"iust6r_track_ismc", r.track_file, {}, {}, false};
   r.track_on_path = Run{"iust6r_track_ismc_on_path", started_on_path(r.track_file), {}, {}, false};
+  r.track_no_armature = Run{"iust6r_track_ismc_no_armature", without_armature(r.track_file), {}, {}, false};
 
-  const ControllerType all[5] = {ControllerType::smc, ControllerType::bl_smc, ControllerType::ismc,
-                                 ControllerType::ctc, ControllerType::pd};
-  struct Search {
-    std::string key;
-    Scenario scenario;
-  };
-  std::vector<Search> searches;
-  for (const ControllerType c : all) {
-    const std::string n = to_string(c);
-    DlccOutcome& a = r.dlcc["ptp/" + n];
-    a.label = "ptp, final error at the run's end (t = 7 s)";
-    a.controller = c;
-    a.options = dlcc_options(DlccCriterion::ptp, false);
-    searches.push_back({"ptp/" + n, with_controller(r.ptp_file, c)});
-    DlccOutcome& b = r.dlcc["track_path_start/" + n];
-    b.label = "tracking, window opened when the tool first comes within the bound of the path";
-    b.controller = c;
-    b.options = dlcc_options(DlccCriterion::tracking, true);
-    searches.push_back({"track_path_start/" + n, with_controller(r.track_file, c)});
-    DlccOutcome& w = r.dlcc["track_whole/" + n];
-    w.label = "tracking, whole run from the printed x(0)";
-    w.controller = c;
-    w.options = dlcc_options(DlccCriterion::tracking, false);
-    searches.push_back({"track_whole/" + n, with_controller(r.track_file, c)});
-  }
-  {
-    DlccOutcome& e = r.dlcc["ptp_end_of_motion/ismc"];
-    e.label = "ptp, final error at the end of the motion (t = 6 s)";
-    e.controller = ControllerType::ismc;
-    e.options = dlcc_options(DlccCriterion::ptp, false);
-    e.options.window_end_s = 6.0;
-    searches.push_back({"ptp_end_of_motion/ismc", r.ptp_file});
-    DlccOutcome& o = r.dlcc["track_on_path_whole/ismc"];
-    o.label = "tracking, whole run, the arm started on the path";
-    o.controller = ControllerType::ismc;
-    o.options = dlcc_options(DlccCriterion::tracking, false);
-    searches.push_back({"track_on_path_whole/ismc", started_on_path(r.track_file)});
-    // The armature (reflected rotor inertia) of iust6r is derived, not published: the same PTP search on the arm
-    // without it, plant and controller model alike, measures how much the capacity owes to it.
-    DlccOutcome& z = r.dlcc["ptp_no_armature/ismc"];
-    z.label = "ptp, final error at t = 7 s, iust6r without armature";
-    z.controller = ControllerType::ismc;
-    z.options = dlcc_options(DlccCriterion::ptp, false);
-    Scenario bare = r.ptp_file;
-    for (LinkParams<double>& l : bare.robot.links) l.armature = 0.0;
-    searches.push_back({"ptp_no_armature/ismc", std::move(bare)});
-  }
-
+  const std::vector<Search> searches = plan_searches(r);
   std::vector<Task> tasks;
-  for (Search& s : searches) {
+  for (const Search& s : searches) {
     DlccOutcome* out = &r.dlcc.at(s.key);
     const Scenario* sc = &s.scenario;
     tasks.push_back({"DLCC " + s.key, [out, sc] { compute_dlcc(*out, *sc); }});
   }
   for (Run* run : {&r.tl_smc, &r.tl_ismc, &r.ptp_ismc, &r.ptp_smc, &r.track_ismc, &r.track_on_path})
     tasks.push_back({"run " + run->key, [run, &scratch] { run_traced(*run, scratch); }});
-
+  Run* bare = &r.track_no_armature;  // only its result is reported
+  tasks.push_back({"run " + bare->key, [bare] {
+                     bare->result = run_scenario(bare->scenario);
+                     bare->done = true;
+                   }});
   run_tasks(tasks, threads, progress);
+}
 
-  // The ISMC cases at their computed capacity (Fig. 17 shows the control inputs at the DLCC).
-  std::vector<Task> second;
-  const auto capacity = [](const DlccOutcome& o) {
-    return o.computed && o.result.bracketed && !o.result.zero_payload_fails && o.result.dlcc_kg > 0.0;
-  };
-  if (const DlccOutcome& p = r.dlcc.at("ptp/ismc"); capacity(p)) {
+/// The ISMC cases at their computed capacity (Fig. 17 shows the control inputs at the DLCC).
+void run_at_capacity(Results& r, const fs::path& scratch, int threads, bool progress) {
+  std::vector<Task> tasks;
+  if (const DlccOutcome& p = r.dlcc.at("ptp/ismc"); has_capacity(p)) {
     r.ptp_at_dlcc = Run{"iust6r_ptp_ismc_at_dlcc", with_payload_mass(r.ptp_file, p.result.dlcc_kg), {}, {}, false};
-    second.push_back({"run " + r.ptp_at_dlcc.key, [&r, &scratch] { run_traced(r.ptp_at_dlcc, scratch); }});
+    tasks.push_back({"run " + r.ptp_at_dlcc.key, [&r, &scratch] { run_traced(r.ptp_at_dlcc, scratch); }});
   }
-  if (const DlccOutcome& t = r.dlcc.at("track_path_start/ismc"); capacity(t)) {
+  if (const DlccOutcome& t = r.dlcc.at("track_path_start/ismc"); has_capacity(t)) {
     r.track_at_dlcc =
         Run{"iust6r_track_ismc_at_dlcc", with_payload_mass(r.track_file, t.result.dlcc_kg), {}, {}, false};
-    second.push_back({"run " + r.track_at_dlcc.key, [&r, &scratch] { run_traced(r.track_at_dlcc, scratch); }});
+    tasks.push_back({"run " + r.track_at_dlcc.key, [&r, &scratch] { run_traced(r.track_at_dlcc, scratch); }});
   }
-  run_tasks(second, threads, progress);
-  if (progress) std::fprintf(stderr, "\r%-80s\r", "");
+  run_tasks(tasks, threads, progress);
+}
+
+void compute(Results& r, const fs::path& scratch, int threads, bool progress) {
+  const auto t0 = Clock::now();
+  r.threads = threads;
+  run_first_round(r, scratch, threads, progress);
+  run_at_capacity(r, scratch, threads, progress);
   r.compute_s = seconds_since(t0);
 }
 
@@ -291,7 +216,22 @@ void draw_figures(Context& ctx, const fs::path& gnuplot, const std::string& term
     tasks.push_back({"figure " + f.png, [gnuplot, script, root, png] { report::run_gnuplot(gnuplot, script, root, png); }});
   }
   run_tasks(tasks, threads, progress);
-  if (progress) std::fprintf(stderr, "\r%-80s\r", "");
+}
+
+/// The title, what the report is, and the examples it ran; returns the paragraph that gets the run time.
+std::size_t write_introduction(Document& doc, const Results& r) {
+  doc.heading(1, "Korayem et al. (2017), ISMC on a 6R manipulator: the results rebuilt");
+  doc.paragraph(
+      "This report is written by `ismc reproduce`. It recomputes the results of M. H. Korayem, S. R. Nekoo, "
+      "A. Khademi, F. Abdollahi, \"Design and implementation of improved sliding mode controller on 6R "
+      "manipulator\", Journal of Theoretical and Applied Mechanics 55(1), 265-280, 2017, from this project's "
+      "models, controllers and simulator, and puts each of our numbers beside the paper's. No number here was "
+      "adjusted to match the paper; where we differ, the section \"Where we differ and why\" says by how much and "
+      "what the paper leaves open. Every table has a CSV with its exact numbers and every figure the CSV it was "
+      "drawn from, in `data/`; the gnuplot scripts are in `figures/gnuplot/`.");
+  doc.paragraph(fmt::format("Example scenarios used: `{}` ({}, {}, {}, {}).", r.examples.string(), kExampleFiles[0],
+                            kExampleFiles[1], kExampleFiles[2], kExampleFiles[3]));
+  return doc.paragraph("");
 }
 
 }  // namespace
@@ -313,28 +253,15 @@ ReproduceSummary reproduce_paper(const ReproduceOptions& options) {
   report::StagedDirectory out(options.out);
   const fs::path scratch = out.path() / ".scratch";
   fs::create_directories(scratch);
-  const int threads = options.threads > 0 ? options.threads
-                                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = resolve_threads(options.threads);
   compute(r, scratch, threads, options.progress);
   check_interrupted();
 
   Context ctx;
   ctx.root = out.path();
-  report::Document& doc = ctx.doc;
-  doc.heading(1, "Korayem et al. (2017), ISMC on a 6R manipulator: the results rebuilt");
-  doc.paragraph(
-      "This report is written by `ismc reproduce`. It recomputes the results of M. H. Korayem, S. R. Nekoo, "
-      "A. Khademi, F. Abdollahi, \"Design and implementation of improved sliding mode controller on 6R "
-      "manipulator\", Journal of Theoretical and Applied Mechanics 55(1), 265-280, 2017, from this project's "
-      "models, controllers and simulator, and puts each of our numbers beside the paper's. No number here was "
-      "adjusted to match the paper; where we differ, the section \"Where we differ and why\" says by how much and "
-      "what the paper leaves open. Every table has a CSV with its exact numbers and every figure the CSV it was "
-      "drawn from, in `data/`; the gnuplot scripts are in `figures/gnuplot/`.");
-  doc.paragraph(fmt::format("Example scenarios used: `{}` ({}, {}, {}, {}).", r.examples.string(), kExampleFiles[0],
-                            kExampleFiles[1], kExampleFiles[2], kExampleFiles[3]));
-  const std::size_t timing_paragraph = doc.paragraph("");
-
-  section_w(ctx);
+  Document& doc = ctx.doc;
+  const std::size_t timing_paragraph = write_introduction(doc, r);
+  section_w(ctx, r);
   section_two_link(ctx, r);
   section_ptp(ctx, r);
   section_tracking(ctx, r);

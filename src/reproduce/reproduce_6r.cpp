@@ -1,5 +1,5 @@
-// Section 6.2 of the paper: the 6R arm, point to point (Figs. 11-13, DLCC 920 g) and trajectory tracking
-// (Figs. 14-17, DLCC 700 g), and the DLCC of every controller on both cases.
+// Section 6.2 of the paper: the 6R arm, point to point (Figs. 11-13 and the DLCC) and trajectory tracking
+// (Figs. 14-17 and the DLCC), and the DLCC of every controller on both cases.
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "ismc/sim/actuator.hpp"
+#include "ismc/trajectory/paper_6r.hpp"
 #include "reproduce_internal.hpp"
 
 namespace ismc::reproduce {
@@ -14,14 +15,7 @@ namespace ismc::reproduce {
 namespace {
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
-
-std::string run_state(const Run& r) {
-  if (!r.done) return "not run";
-  if (r.result.ok) return fmt::format("completed ({:.0f} s)", r.result.duration_s);
-  return fmt::format("**stopped** at t = {:.3f} s ({}{}{})", r.result.fail_time_s, r.result.status,
-                     r.result.fail_quantity.empty() ? "" : ", " + r.result.fail_quantity,
-                     r.result.controller_status.empty() ? "" : ", controller: " + r.result.controller_status);
-}
+constexpr std::size_t kPathStride = 10;  // the path figures show every 10th sample
 
 /// Eq. (4.1) at the run's joint speeds: {lower, upper} of joint j (0-based) per sample.
 std::pair<std::vector<double>, std::vector<double>> motor_bound_curves(const Run& r, int j) {
@@ -36,25 +30,12 @@ std::pair<std::vector<double>, std::vector<double>> motor_bound_curves(const Run
   return {lo, hi};
 }
 
-std::vector<double> path_error(const Run& r) {
-  const auto& x = r.col("ee_x");
-  const auto& y = r.col("ee_y");
-  const auto& z = r.col("ee_z");
-  const auto& xd = r.col("ee_x_des");
-  const auto& yd = r.col("ee_y_des");
-  const auto& zd = r.col("ee_z_des");
-  std::vector<double> e(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i)
-    e[i] = std::sqrt((x[i] - xd[i]) * (x[i] - xd[i]) + (y[i] - yd[i]) * (y[i] - yd[i]) + (z[i] - zd[i]) * (z[i] - zd[i]));
-  return e;
-}
-
 /// The path figure: a 3D view and x, y, z against time, the desired path and the runs (every 10th sample).
 void path_figure(Context& ctx, const std::string& name, const std::string& title, const std::string& caption,
                  const Run& ref, const std::vector<std::pair<const Run*, std::string>>& runs,
                  const std::vector<std::string>& colours) {
   Columns c;
-  const std::size_t k = 10;
+  const std::size_t k = kPathStride;
   c.add("t", every(ref.col("t"), k));
   c.add("x_des", every(ref.col("ee_x_des"), k));
   c.add("y_des", every(ref.col("ee_y_des"), k));
@@ -244,81 +225,152 @@ Cell kg_cell(const DlccOutcome& o) {
   return Cell::num(o.result.dlcc_kg, 3);
 }
 
-std::string kept_text(const Scenario& from, ControllerType to) {
+/// The parameters another law keeps from the scenario's (with_controller of analysis/dlcc.hpp).
+std::vector<std::string> kept_names(const Scenario& from, ControllerType to) {
   std::vector<std::string> kept;
   (void)with_controller(from, to, &kept);
+  return kept;
+}
+
+std::string kept_text(const Scenario& from, ControllerType to) {
   std::string s;
-  for (const std::string& k : kept) s += (s.empty() ? "" : ", ") + k;
+  for (const std::string& k : kept_names(from, to)) s += (s.empty() ? "" : ", ") + k;
   return s.empty() ? "none" : s;
+}
+
+/// "0.02 m at t = 7 s": the PTP criterion of a search on the scenario, in words.
+std::string ptp_reading(const Scenario& sc, const DlccOptions& o) {
+  return fmt::format("delta = {} m at t = {} s", o.bound_m, std::min(o.window_end_s, run_end_s(sc)));
+}
+
+/// "without payload" or "with 0.5 kg of payload": what the scenario's arm carries.
+std::string payload_text(const Scenario& sc) {
+  return sc.robot.payload.mass == 0.0 ? std::string("without payload")
+                                      : fmt::format("with {:g} kg of payload", sc.robot.payload.mass);
+}
+
+/// How the motors limit the torque, in words.
+std::string limits_text(const Scenario& sc) {
+  if (!sc.actuator_limits) return "no motor limits on the torque";
+  return fmt::format("the motors of the `{}` model{} clip the torque by eq. (4.1)", sc.model,
+                     sc.model == "iust6r" ? " (Table 4 of the paper)" : "");
+}
+
+/// The end points and timing of the point-to-point reference, beside the paper's.
+std::string ptp_motion_text(const Scenario& sc) {
+  const std::vector<Vec3<double>> path = desired_path(sc);
+  const double end = motion_end_s(sc);
+  const Vec3<double> a = path.empty() ? Vec3<double>::Zero() : path.front();
+  const Vec3<double> b = path.empty() ? Vec3<double>::Zero() : path[std::min(path.size() - 1, static_cast<std::size_t>(
+                                                                               std::llround(end / sc.period_s)))];
+  const Vec3<double> pa = paper::ptp_point_a<double>(), pb = paper::ptp_point_b<double>();
+  const bool papers = (a - pa).norm() < 1e-6 && (b - pb).norm() < 1e-6 && end == paper::ptp_duration_s<double>;
+  return fmt::format("A{} m to B{} m in {:g} s by a {}, then {:g} s at rest ({}); the arm starts {}", point_text(a),
+                     point_text(b), end, sc.reference.method, run_end_s(sc) - end,
+                     papers ? std::string("the paper's A, B and duration")
+                            : fmt::format("the paper's: A{} m to B{} m in {:g} s", point_text(pa), point_text(pb),
+                                          paper::ptp_duration_s<double>),
+                     starts_at_rest_on_reference(sc) ? "at rest at A" : "off the reference's first sample");
+}
+
+}  // namespace
+
+namespace {
+
+void ptp_intro(Document& doc, const Results& r) {
+  const Scenario& sc = r.ptp_file;
+  const Scenario& smc = r.ptp_smc.scenario;
+  const std::vector<std::string> kept = kept_names(sc, ControllerType::smc);
+  const bool k_kept = std::find(kept.begin(), kept.end(), "k") != kept.end();
+  doc.paragraph(fmt::format(
+      "Scenario `{}`: {}; {} with {} ({}); {}. The paper gives no gains for its SMC of Fig. 13; ours keeps the "
+      "parameters the two laws share ({}) and {} k = {} rad/s^2, so its switching gain is K = max(k, f_b). {} run: "
+      "{}; SMC run: {}.",
+      fs::path(sc.source).filename().string(), ptp_motion_text(sc), controller_name(sc.controller), gains_text(sc),
+      paper_gains_note(sc, PaperGains::table5), limits_text(sc), kept_text(sc, ControllerType::smc),
+      k_kept ? "the scenario's" : "SMC's default floor", values_text(param_values(smc, "k")),
+      controller_name(sc.controller), run_state(r.ptp_ismc), run_state(r.ptp_smc)));
+}
+
+void ptp_torque_table(Context& ctx, const Results& r) {
+  const Run& ismc = r.ptp_ismc;
+  const Run& smc = r.ptp_smc;
+  Table t;
+  t.header = {"joint", "u_s (N m)", "max |u| SMC (N m)", "max |u| ISMC (N m)", "chattering SMC (N m/s)",
+              "chattering ISMC (N m/s)"};
+  for (int j = 0; j < 6; ++j)
+    t.rows.push_back({Cell::num(j + 1, 0), Cell::num(r.ptp_file.robot.links[static_cast<std::size_t>(j)].stall_torque, 1),
+                      Cell::num(smc.result.max_abs_torque(j), 3), Cell::num(ismc.result.max_abs_torque(j), 3),
+                      Cell::num(smc.result.chattering_index(j), 1), Cell::num(ismc.result.chattering_index(j), 4)});
+  ctx.table(fmt::format("6R point to point {}: peak commanded torque and chattering index per joint",
+                        payload_text(r.ptp_file)),
+            t, "data/table_6r_ptp_torques.csv");
+}
+
+void ptp_dlcc(Context& ctx, const Results& r) {
+  const Run& ismc = r.ptp_ismc;
+  const Run& smc = r.ptp_smc;
+  const DlccOutcome& d = r.dlcc.at("ptp/ismc");
+  const DlccOutcome& d6 = r.dlcc.at("ptp_end_of_motion/ismc");
+  const std::string at_end = ptp_reading(r.ptp_file, d.options);
+  Table t;
+  t.header = {"quantity", "ours", "paper"};
+  const std::string load = payload_text(r.ptp_file);
+  t.rows.push_back({Cell::str(fmt::format("final tool error {}, ISMC (m)", load)),
+                    Cell::num(ismc.result.final_ee_error, 4), Cell::str("not given")});
+  t.rows.push_back({Cell::str(fmt::format("final tool error {}, SMC (m)", load)), Cell::num(smc.result.final_ee_error, 4),
+                    Cell::str("not given")});
+  t.rows.push_back({Cell::str(fmt::format("DLCC, ISMC, {} (kg)", at_end)), kg_cell(d), Cell::num(kPaperPtpDlccKg, 3)});
+  t.rows.push_back({Cell::str(fmt::format("DLCC, ISMC, {}, the end of the motion (kg)",
+                                          ptp_reading(r.ptp_file, d6.options))),
+                    kg_cell(d6), Cell::num(kPaperPtpDlccKg, 3)});
+  t.rows.push_back({Cell::str(fmt::format("binding constraint at the DLCC (t = {} s reading)",
+                                          std::min(d.options.window_end_s, run_end_s(r.ptp_file)))),
+                    Cell::str(binding_text(d)), Cell::str("final-point error")});
+  t.rows.push_back({Cell::str("closed-loop runs of the search"),
+                    d.computed ? Cell::num(d.result.iterations, 0) : Cell::str("not computed"), Cell::str("not given")});
+  ctx.table(fmt::format("6R point to point: the DLCC with delta = {} m of tool position error (the paper: about {:g} g)",
+                        d.options.bound_m, kPaperPtpDlccKg * 1e3),
+            t, "data/table_6r_ptp_dlcc.csv");
+  if (!d.computed) {
+    ctx.doc.paragraph("The DLCC search did not run to a result: " + d.error + ". No capacity is printed.");
+    return;
+  }
+  const int parts = std::max(1, d.result.threads) + 1;
+  ctx.doc.paragraph(fmt::format(
+      "The search raises the payload in steps of {:.1f} kg, {} the bracketing step to {:.0f} g, and re-runs "
+      "{:.0f} steps beyond the first failure to detect a non-monotonic response ({}). Our ISMC capacity is {} "
+      "against the paper's {:g} g; \"Where we differ\" lists what the paper leaves open (first of all the 6R's "
+      "inertial parameters, which it does not publish).",
+      d.options.step_kg, parts == 2 ? std::string("bisects") : fmt::format("cuts into {} parts per round", parts),
+      d.options.tolerance_kg * 1e3, static_cast<double>(d.options.extra_steps),
+      d.result.non_monotonic ? "**found**: some payload above a failure passed" : "none found", dlcc_text(d),
+      kPaperPtpDlccKg * 1e3));
 }
 
 }  // namespace
 
 void section_ptp(Context& ctx, const Results& r) {
-  Document& doc = ctx.doc;
   const Run& ismc = r.ptp_ismc;
   const Run& smc = r.ptp_smc;
-  doc.heading(2, "3. Section 6.2.1: the 6R arm, point to point from A to B in 6 s (Figs. 11-13, DLCC 920 g)");
-  doc.paragraph(fmt::format(
-      "Scenario `iust6r_ptp.yaml`: A(0.0533, 0.4585, 0.4033) m to B(0.5264, 0.07115, 0.5885) m in 6 s by a "
-      "rest-to-rest quintic in joint space between inverse-kinematics solutions of A and B, then 1 s at rest; "
-      "the arm starts at rest at A; ISMC with the gains of Table 5; the motors of Table 4 clip the torque by "
-      "eq. (4.1). The paper gives no gains for its SMC of Fig. 13; ours keeps the parameters the two laws share "
-      "({}) and SMC's default floor k = 10 rad/s^2, so its switching gain is K = max(k, f_b). ISMC run: {}; "
-      "SMC run: {}.",
-      kept_text(r.ptp_file, ControllerType::smc), run_state(ismc), run_state(smc)));
+  ctx.doc.heading(2, fmt::format("3. Section 6.2.1: the 6R arm, point to point from A to B (Figs. 11-13; the "
+                                 "paper's DLCC: {:g} g)",
+                                 kPaperPtpDlccKg * 1e3));
+  ptp_intro(ctx.doc, r);
   path_figure(ctx, "fig11_6r_ptp_path", "Fig. 11: end-effector path, 6R point to point A -> B",
-              "Fig. 11 (paper) / ours: the tool's path from A to B under ISMC and SMC with the desired one (the "
-              "tool point of the joint reference; every 10th sample).",
+              fmt::format("Fig. 11 (paper) / ours: the tool's path from A to B under ISMC and SMC with the desired "
+                          "one (the tool point of the joint reference; every {}th sample).",
+                          kPathStride),
               ismc, {{&ismc, "ISMC"}, {&smc, "SMC"}}, {kIsmcColour, kSmcColour});
   joints_figure(ctx, "fig12_6r_ptp_angles", "Fig. 12: joint angles, 6R point to point, ISMC",
                 "Fig. 12 (paper) / ours: the six joint angles under ISMC (solid) and their reference (dashed).", ismc,
                 false);
   torque_figure(ctx, "fig13_6r_ptp_torques", "Fig. 13: actuator torques, SMC against ISMC, 6R point to point",
                 "Fig. 13 (paper) / ours: commanded torque of each joint under SMC and ISMC, with the eq. (4.1) "
-                "bounds of Table 4's motors at the ISMC run's joint speeds.",
+                "bounds of the model's motors at the ISMC run's joint speeds.",
                 {{&smc, "SMC"}, {&ismc, "ISMC"}}, {kSmcColour, kIsmcColour}, ismc);
-  {
-    Table t;
-    t.header = {"joint", "u_s (N m)", "max |u| SMC (N m)", "max |u| ISMC (N m)", "chattering SMC (N m/s)",
-                "chattering ISMC (N m/s)"};
-    for (int j = 0; j < 6; ++j)
-      t.rows.push_back({Cell::num(j + 1, 0), Cell::num(r.ptp_file.robot.links[static_cast<std::size_t>(j)].stall_torque, 1),
-                        Cell::num(smc.result.max_abs_torque(j), 3), Cell::num(ismc.result.max_abs_torque(j), 3),
-                        Cell::num(smc.result.chattering_index(j), 1), Cell::num(ismc.result.chattering_index(j), 4)});
-    ctx.table("6R point to point without payload: peak commanded torque and chattering index per joint", t,
-              "data/table_6r_ptp_torques.csv");
-  }
-  const DlccOutcome& d = r.dlcc.at("ptp/ismc");
-  const DlccOutcome& d6 = r.dlcc.at("ptp_end_of_motion/ismc");
-  {
-    Table t;
-    t.header = {"quantity", "ours", "paper"};
-    t.rows.push_back({Cell::str("final tool error without payload, ISMC (m)"), Cell::num(ismc.result.final_ee_error, 4),
-                      Cell::str("not given")});
-    t.rows.push_back({Cell::str("final tool error without payload, SMC (m)"), Cell::num(smc.result.final_ee_error, 4),
-                      Cell::str("not given")});
-    t.rows.push_back({Cell::str("DLCC, ISMC, delta = 0.02 m at t = 7 s (kg)"), kg_cell(d), Cell::num(kPaperPtpDlccKg, 3)});
-    t.rows.push_back({Cell::str("DLCC, ISMC, delta = 0.02 m at t = 6 s, the end of the motion (kg)"), kg_cell(d6),
-                      Cell::num(kPaperPtpDlccKg, 3)});
-    t.rows.push_back({Cell::str("binding constraint at the DLCC (t = 7 s reading)"), Cell::str(binding_text(d)),
-                      Cell::str("final-point error")});
-    t.rows.push_back({Cell::str("closed-loop runs of the search"),
-                      d.computed ? Cell::num(d.result.iterations, 0) : Cell::str("not computed"), Cell::str("not given")});
-    ctx.table("6R point to point: the DLCC with delta = 0.02 m of tool position error (the paper: about 920 g)", t,
-              "data/table_6r_ptp_dlcc.csv");
-  }
-  if (d.computed) {
-    doc.paragraph(fmt::format(
-        "The search raises the payload in steps of {:.1f} kg, bisects the bracketing step to {:.0f} g, and re-runs "
-        "{:.0f} steps beyond the first failure to detect a non-monotonic response ({}). Our ISMC capacity is {} "
-        "against the paper's 920 g; \"Where we differ\" lists what the paper leaves open (first of all the 6R's "
-        "inertial parameters, which it does not publish).",
-        d.options.step_kg, d.options.tolerance_kg * 1e3, static_cast<double>(d.options.extra_steps),
-        d.result.non_monotonic ? "**found**: some payload above a failure passed" : "none found", dlcc_text(d)));
-  } else {
-    doc.paragraph("The DLCC search did not run to a result: " + d.error + ". No capacity is printed.");
-  }
+  ptp_torque_table(ctx, r);
+  ptp_dlcc(ctx, r);
   if (r.ptp_at_dlcc.done) {
     joints_figure(ctx, "fig12b_6r_ptp_angles_at_dlcc",
                   fmt::format("Joint angles at the ISMC DLCC payload ({})", fmt_kg(r.ptp_at_dlcc.scenario.robot.payload.mass)),
@@ -327,43 +379,50 @@ void section_ptp(Context& ctx, const Results& r) {
                               fmt_kg(r.ptp_at_dlcc.scenario.robot.payload.mass), r.ptp_at_dlcc.result.final_ee_error),
                   r.ptp_at_dlcc, false);
   }
+  const DlccOptions& o = r.dlcc.at("ptp/ismc").options;
   dlcc_scan_figure(ctx, r, "ptp", "fig_dlcc_ptp_scan", "DLCC search, 6R point to point: final tool error against payload",
-                   "final tool error (mm)", 3, kPtpDelta_m * 1e3,
-                   "Ours: the tool error at t = 7 s of every payload the DLCC searches tried, each controller, "
-                   "with the bound delta = 20 mm.");
+                   "final tool error (mm)", 3, o.bound_m * 1e3,
+                   fmt::format("Ours: the tool error at t = {} s of every payload the DLCC searches tried, each "
+                               "controller, with the bound delta = {:g} mm.",
+                               std::min(o.window_end_s, run_end_s(r.ptp_file)), o.bound_m * 1e3));
 }
 
-void section_tracking(Context& ctx, const Results& r) {
-  Document& doc = ctx.doc;
+namespace {
+
+void tracking_intro(Document& doc, const Results& r, double start_error, double t_in) {
+  const Scenario& sc = r.track_file;
+  const double end = motion_end_s(sc);
+  const double off_paper = deviation_from_paper_path(sc);
+  const VecN<double, 6> x0 = paper::tracking_initial_q<double>();
+  const bool printed_x0 = sc.initial_q.size() == 6 && (sc.initial_q - Eigen::VectorXd(x0)).norm() == 0.0;
+  const double bound_mm = kTrackBound_m * 1e3;
+  doc.paragraph(fmt::format(
+      "Scenario `{}`: {} for {:g} s, held for {:g} s more, the joint reference by {}, {} with {} ({}), and the "
+      "initial state x(0) = {} rad{} ({}), whose tool point is {:.3f} m from the path's start. Run from x(0): "
+      "{}{}. Run started on the path (same scenario, the arm at the reference's first sample): {}.",
+      fs::path(sc.source).filename().string(),
+      off_paper <= 1e-9 ? std::string("the printed polynomials x_e(t), y_e(t), z_e(t)")
+                        : fmt::format("a path of its own (up to {:.3g} m from the printed polynomials)", off_paper),
+      end, run_end_s(sc) - end, sc.reference.method, controller_name(sc.controller), gains_text(sc),
+      paper_gains_note(sc, PaperGains::table6), joints_text(sc.initial_q), starts_at_rest(sc) ? " at rest" : "",
+      printed_x0 ? std::string("the paper's printed x(0)")
+                 : fmt::format("the paper's printed x(0): {} rad", joints_text(Eigen::VectorXd(x0))),
+      start_error, run_state(r.track_ismc),
+      std::isfinite(t_in) ? fmt::format("; the tool first comes within {:g} mm of the path at t = {:.3f} s", bound_mm, t_in)
+                          : fmt::format("; the tool never comes within {:g} mm of the path", bound_mm),
+      run_state(r.track_on_path)));
+}
+
+void tracking_figures(Context& ctx, const Results& r) {
   const Run& ismc = r.track_ismc;
   const Run& on_path = r.track_on_path;
-  doc.heading(2, "4. Section 6.2.2: the 6R arm, trajectory tracking (Figs. 14-17, DLCC 700 g)");
-  const std::vector<double> e = ismc.done ? path_error(ismc) : std::vector<double>{};
-  double t_in = -1.0;
-  for (std::size_t i = 0; i < e.size(); ++i)
-    if (e[i] <= kTrackBound_m) {
-      t_in = ismc.col("t")[i];
-      break;
-    }
-  doc.paragraph(fmt::format(
-      "Scenario `iust6r_track.yaml`: the printed polynomials x_e(t), y_e(t), z_e(t) for 3 s, held for 1 s more, "
-      "the joint reference by differential inverse kinematics from the path's first point, ISMC with the gains of "
-      "Table 6, and the printed initial state x(0) = (-0.1, -0.44, 0.2, 0.65, -1.1, 0) rad at rest, whose tool "
-      "point is {:.3f} m from the path's start. Run from x(0): {}{}. Run started on the path (same scenario, the "
-      "arm at the reference's first sample): {}.",
-      e.empty() ? std::nan("") : e.front(), run_state(ismc),
-      t_in >= 0 ? fmt::format("; the tool first comes within 10 mm of the path at t = {:.3f} s", t_in)
-                : std::string("; the tool never comes within 10 mm of the path"),
-      run_state(on_path)));
-  const DlccOutcome& dp = r.dlcc.at("track_path_start/ismc");
-  const DlccOutcome& dw = r.dlcc.at("track_whole/ismc");
-  const DlccOutcome& don = r.dlcc.at("track_on_path_whole/ismc");
   const Run* at = r.track_at_dlcc.done ? &r.track_at_dlcc : nullptr;
-
+  const std::string load = payload_text(r.track_file);
+  const std::string unloaded = fmt::format("ISMC_{:g}_kg", r.track_file.robot.payload.mass);
   std::vector<std::pair<const Run*, std::string>> runs = {{&ismc, "ISMC_from_x(0)"}, {&on_path, "ISMC_started_on_path"}};
   path_figure(ctx, "fig14_6r_track_path", "Fig. 14: end-effector path, 6R tracking",
-              "Fig. 14 (paper) / ours: the printed path (a straight segment) and the tool under ISMC, from the "
-              "printed x(0) and from a start on the path (first points marked).",
+              "Fig. 14 (paper) / ours: the printed path and the tool under ISMC, from the printed x(0) and from a "
+              "start on the path (first points marked).",
               ismc, runs, {kIsmcColour, kExtraColour});
   joints_figure(ctx, "fig15_6r_track_angles", "Fig. 15: joint angles, 6R tracking, ISMC from x(0)",
                 "Fig. 15 (paper) / ours: the joint angles under ISMC from the printed x(0) (solid) and the joint "
@@ -377,70 +436,132 @@ void section_tracking(Context& ctx, const Results& r) {
     torque_figure(ctx, "fig17_6r_track_torques",
                   fmt::format("Fig. 17: control inputs, 6R tracking, ISMC (eq. (4.1) bounds at the {} run)",
                               fmt_kg(at->scenario.robot.payload.mass)),
-                  fmt::format("Fig. 17 (paper) / ours: commanded torques under ISMC from x(0) without payload and "
-                              "carrying the from-the-path-start DLCC payload {}, with the eq. (4.1) bounds at the "
-                              "joint speeds of the loaded run.",
-                              fmt_kg(at->scenario.robot.payload.mass)),
-                  {{&ismc, "ISMC_0_kg"}, {at, "ISMC_at_DLCC"}}, {kIsmcColour, kExtraColour}, *at);
+                  fmt::format("Fig. 17 (paper) / ours: commanded torques under ISMC from x(0) {} and carrying the "
+                              "from-the-path-start DLCC payload {}, with the eq. (4.1) bounds at the joint speeds of "
+                              "the loaded run.",
+                              load, fmt_kg(at->scenario.robot.payload.mass)),
+                  {{&ismc, unloaded}, {at, "ISMC_at_DLCC"}}, {kIsmcColour, kExtraColour}, *at);
   } else {
     torque_figure(ctx, "fig17_6r_track_torques", "Fig. 17: control inputs, 6R tracking, ISMC",
-                  "Fig. 17 (paper) / ours: commanded torques under ISMC from x(0) without payload, with the eq. (4.1) "
-                  "bounds at the run's joint speeds (no DLCC payload run: the DLCC was not computed).",
-                  {{&ismc, "ISMC_0_kg"}}, {kIsmcColour}, ismc);
+                  fmt::format("Fig. 17 (paper) / ours: commanded torques under ISMC from x(0) {}, with the eq. (4.1) "
+                              "bounds at the run's joint speeds (no DLCC payload run: the DLCC was not computed).",
+                              load),
+                  {{&ismc, unloaded}}, {kIsmcColour}, ismc);
   }
-  {
-    Table t;
-    t.header = {"quantity", "ours", "paper"};
-    t.rows.push_back({Cell::str("DLCC, ISMC, 10 mm, window from the first sample within 10 mm of the path (kg) - "
-                                "**compared with the paper**"),
-                      kg_cell(dp), Cell::num(kPaperTrackDlccKg, 3)});
-    t.rows.push_back({Cell::str("binding constraint (window from the path start)"), Cell::str(binding_text(dp)),
-                      Cell::str("torque bound, motor 3 (lower bound)")});
-    t.rows.push_back({Cell::str("DLCC, ISMC, 10 mm, whole run from x(0) (kg)"), kg_cell(dw), Cell::num(kPaperTrackDlccKg, 3)});
-    t.rows.push_back({Cell::str("binding constraint (whole run)"), Cell::str(binding_text(dw)),
-                      Cell::str("torque bound, motor 3 (lower bound)")});
-    t.rows.push_back({Cell::str("DLCC, ISMC, 10 mm, whole run, the arm started on the path (kg)"), kg_cell(don),
-                      Cell::num(kPaperTrackDlccKg, 3)});
-    t.rows.push_back({Cell::str("binding constraint (started on the path)"), Cell::str(binding_text(don)),
-                      Cell::str("torque bound, motor 3 (lower bound)")});
-    ctx.table("6R tracking: the DLCC with a 10 mm path-error bound and the eq. (4.1) torque bounds (the paper: 700 g, "
-              "motor 3 at its lower bound)",
-              t, "data/table_6r_track_dlcc.csv");
-  }
-  doc.paragraph(
-      "Which result is compared with the paper's 700 g: the one whose window opens when the tool first comes within "
-      "10 mm of the path. The whole-run criterion cannot be met from the printed x(0) at any payload, because the "
-      "tool starts well outside the 10 mm bound (see \"Where we differ\"); its result (above) only says so. The "
-      "paper reports a capacity, so either its criterion left that start-up out or its run did not start at the "
-      "printed x(0). The run started on the path is a third reading, given for comparison. This choice was made "
-      "before any number was computed and is not changed by them.");
+}
+
+void tracking_dlcc_table(Context& ctx, const Results& r) {
+  const DlccOutcome& dp = r.dlcc.at("track_path_start/ismc");
+  const DlccOutcome& dw = r.dlcc.at("track_whole/ismc");
+  const DlccOutcome& don = r.dlcc.at("track_on_path_whole/ismc");
+  const double mm = dp.options.bound_m * 1e3;
+  const std::string paper_binding =
+      fmt::format("torque bound, motor {} ({} bound)", kPaperTrackBindingJoint, kPaperTrackBindingBound);
+  Table t;
+  t.header = {"quantity", "ours", "paper"};
+  t.rows.push_back({Cell::str(fmt::format("DLCC, ISMC, {:g} mm, window from the first sample within {:g} mm of the "
+                                          "path (kg) - **compared with the paper**",
+                                          mm, mm)),
+                    kg_cell(dp), Cell::num(kPaperTrackDlccKg, 3)});
+  t.rows.push_back({Cell::str("binding constraint (window from the path start)"), Cell::str(binding_text(dp)),
+                    Cell::str(paper_binding)});
+  t.rows.push_back({Cell::str(fmt::format("DLCC, ISMC, {:g} mm, whole run from x(0) (kg)", dw.options.bound_m * 1e3)),
+                    kg_cell(dw), Cell::num(kPaperTrackDlccKg, 3)});
+  t.rows.push_back({Cell::str("binding constraint (whole run)"), Cell::str(binding_text(dw)), Cell::str(paper_binding)});
+  t.rows.push_back({Cell::str(fmt::format("DLCC, ISMC, {:g} mm, whole run, the arm started on the path (kg)",
+                                          don.options.bound_m * 1e3)),
+                    kg_cell(don), Cell::num(kPaperTrackDlccKg, 3)});
+  t.rows.push_back({Cell::str("binding constraint (started on the path)"), Cell::str(binding_text(don)),
+                    Cell::str(paper_binding)});
+  ctx.table(fmt::format("6R tracking: the DLCC with a {:g} mm path-error bound and the eq. (4.1) torque bounds (the "
+                        "paper: {:g} g, motor {} at its {} bound)",
+                        mm, kPaperTrackDlccKg * 1e3, kPaperTrackBindingJoint, kPaperTrackBindingBound),
+            t, "data/table_6r_track_dlcc.csv");
+}
+
+/// Which tracking DLCC is compared with the paper's, and why; the binding motor against the paper's.
+void tracking_reading(Document& doc, const Results& r, double start_error) {
+  const DlccOutcome& dp = r.dlcc.at("track_path_start/ismc");
+  const DlccOutcome& dw = r.dlcc.at("track_whole/ismc");
+  const double mm = dp.options.bound_m * 1e3;
+  const bool whole_fails = dw.computed && dw.result.bracketed && dw.result.zero_payload_fails;
+  const std::string whole =
+      whole_fails && start_error > dw.options.bound_m
+          ? fmt::format("The whole-run criterion cannot be met from x(0) at any payload, because the tool starts "
+                        "{:.3f} m from the path, outside the {:g} mm bound (see \"Where we differ\"); its result "
+                        "(above) only says so. The paper reports a capacity, so either its criterion left that "
+                        "start-up out or its run did not start at the printed x(0).",
+                        start_error, dw.options.bound_m * 1e3)
+          : fmt::format("The whole-run criterion from x(0) gives {} ({}).", dlcc_text(dw), binding_text(dw));
+  doc.paragraph(fmt::format(
+      "Which result is compared with the paper's {:g} g: the one whose window opens when the tool first comes "
+      "within {:g} mm of the path. {} The run started on the path is a third reading, given for comparison. This "
+      "choice was made before any number was computed and is not changed by them.",
+      kPaperTrackDlccKg * 1e3, mm, whole));
   if (dp.computed && dp.result.bracketed) {
     const DlccTrial& b = dp.result.binding;
-    const bool motor3_lower = b.constraint == DlccConstraint::torque_bound && b.joint == 3 && b.bound == "lower";
-    doc.paragraph(fmt::format(
-        "Binding motor: the paper finds motor 3 at its lower bound; our search ends on {} ({}).", binding_text(dp),
-        motor3_lower ? "the same motor and bound" : "not the paper's motor 3 at its lower bound"));
+    const bool papers = b.constraint == DlccConstraint::torque_bound && b.joint == kPaperTrackBindingJoint &&
+                        b.bound == kPaperTrackBindingBound;
+    doc.paragraph(fmt::format("Binding motor: the paper finds motor {} at its {} bound; our search ends on {} ({}).",
+                              kPaperTrackBindingJoint, kPaperTrackBindingBound, binding_text(dp),
+                              papers ? std::string("the same motor and bound")
+                                     : fmt::format("not the paper's motor {} at its {} bound", kPaperTrackBindingJoint,
+                                                   kPaperTrackBindingBound)));
   }
+}
+
+}  // namespace
+
+void section_tracking(Context& ctx, const Results& r) {
+  ctx.doc.heading(2, fmt::format("4. Section 6.2.2: the 6R arm, trajectory tracking (Figs. 14-17; the paper's DLCC: "
+                                 "{:g} g)",
+                                 kPaperTrackDlccKg * 1e3));
+  const std::vector<double> e = r.track_ismc.done ? tool_error(r.track_ismc) : std::vector<double>{};
+  const double start_error = e.empty() ? std::nan("") : e.front();
+  tracking_intro(ctx.doc, r, start_error, first_time_within(r.track_ismc, kTrackBound_m));
+  tracking_figures(ctx, r);
+  tracking_dlcc_table(ctx, r);
+  tracking_reading(ctx.doc, r, start_error);
+  const DlccOptions& o = r.dlcc.at("track_path_start/ismc").options;
   dlcc_scan_figure(ctx, r, "track_path_start", "fig_dlcc_track_scan",
                    "DLCC search, 6R tracking: largest path error in the window against payload", "max path error (mm)",
-                   4, kTrackBound_m * 1e3,
-                   "Ours: the largest path error inside the window (opened when the tool first comes within 10 mm of "
-                   "the path) of every payload the DLCC searches tried, each controller, with the 10 mm bound; a "
-                   "payload also fails when a command reaches an eq. (4.1) bound (see the CSVs).");
+                   4, o.bound_m * 1e3,
+                   fmt::format("Ours: the largest path error inside the window (opened when the tool first comes "
+                               "within {:g} mm of the path) of every payload the DLCC searches tried, each controller, "
+                               "with the {:g} mm bound; a payload also fails when a command reaches an eq. (4.1) bound "
+                               "(see the CSVs).",
+                               o.bound_m * 1e3, o.bound_m * 1e3));
 }
+
+namespace {
+
+/// What each other law keeps of the scenario's parameters and takes from its defaults.
+std::string other_laws_text(const Scenario& sc) {
+  std::string s;
+  for (const ControllerType c : {ControllerType::smc, ControllerType::bl_smc, ControllerType::ismc,
+                                 ControllerType::ctc, ControllerType::pd}) {
+    if (c == sc.controller) continue;
+    const std::vector<std::string> kept = kept_names(sc, c);
+    s += fmt::format("{}{} keeps {} and takes its defaults for the rest ({})", s.empty() ? "" : "; ",
+                     controller_name(c), kept_text(sc, c), defaults_text(c, kept));
+  }
+  return s;
+}
+
+}  // namespace
 
 void section_dlcc_table(Context& ctx, const Results& r) {
   Document& doc = ctx.doc;
+  const DlccOptions ptp = r.dlcc.at("ptp/ismc").options, track = r.dlcc.at("track_path_start/ismc").options;
   doc.heading(2, "5. DLCC of every controller on both 6R cases");
+  std::string laws = other_laws_text(r.ptp_file);
+  if (other_laws_text(r.track_file) != laws)
+    laws = "point to point: " + laws + ". Tracking: " + other_laws_text(r.track_file);
   doc.paragraph(fmt::format(
-      "The paper gives the DLCC of ISMC only. The same searches for the other laws, each on the same scenario with "
-      "the parameters it shares with ISMC kept (`with_controller()` of `analysis/dlcc.hpp`: SMC and BL-SMC keep "
-      "{}, CTC and PD keep {}) and its defaults otherwise (SMC k = 10 rad/s^2; BL-SMC Phi = 0.1 rad/s; CTC Kp = 100 "
-      "1/s^2, Kd = 20 1/s; PD Kp = 100 N m/rad, Kd = 20 N m s/rad). Scan step {:.1f} kg up to {:.0f} kg, "
-      "tolerance {:.0f} g.",
-      kept_text(r.ptp_file, ControllerType::smc), kept_text(r.ptp_file, ControllerType::pd),
-      dlcc_options(DlccCriterion::ptp, false).step_kg, dlcc_options(DlccCriterion::ptp, false).max_kg,
-      1000.0 * dlcc_options(DlccCriterion::ptp, false).tolerance_kg));
+      "The paper gives the DLCC of ISMC only. The same searches for the other laws run each on the same scenario, "
+      "with the parameters it shares with the scenario's {} kept (`with_controller()` of `analysis/dlcc.hpp`): {}. "
+      "Scan step {:.1f} kg up to {:.0f} kg, tolerance {:.0f} g.",
+      controller_name(r.ptp_file.controller), laws, ptp.step_kg, ptp.max_kg, 1000.0 * ptp.tolerance_kg));
   Table t;
   t.header = {"controller", "PTP DLCC (kg)", "PTP binding", "tracking DLCC, from path start (kg)",
               "tracking binding", "tracking DLCC, whole run (kg)", "paper (kg)"};
@@ -448,14 +569,14 @@ void section_dlcc_table(Context& ctx, const Results& r) {
   n.header = {"controller", "case", "runs", "non-monotonic", "passes above a failure (kg)"};
   const ControllerType all[5] = {ControllerType::smc, ControllerType::bl_smc, ControllerType::ismc, ControllerType::ctc,
                                  ControllerType::pd};
+  const std::string paper = fmt::format("{:g} (PTP), {:g} (tracking)", kPaperPtpDlccKg * 1e3, kPaperTrackDlccKg * 1e3);
   for (const ControllerType c : all) {
     const std::string k = to_string(c);
     const DlccOutcome& p = r.dlcc.at("ptp/" + k);
     const DlccOutcome& s = r.dlcc.at("track_path_start/" + k);
     const DlccOutcome& w = r.dlcc.at("track_whole/" + k);
     t.rows.push_back({Cell::str(controller_name(c)), kg_cell(p), Cell::str(binding_text(p)), kg_cell(s),
-                      Cell::str(binding_text(s)), kg_cell(w),
-                      Cell::str(c == ControllerType::ismc ? "920 (PTP), 700 (tracking)" : "not given")});
+                      Cell::str(binding_text(s)), kg_cell(w), Cell::str(c == ControllerType::ismc ? paper : "not given")});
     for (const auto& [name, o] : {std::pair<const char*, const DlccOutcome*>{"PTP", &p}, {"tracking, path start", &s},
                                   {"tracking, whole run", &w}}) {
       std::string above;
@@ -470,8 +591,9 @@ void section_dlcc_table(Context& ctx, const Results& r) {
                         Cell::str(above.empty() ? "none" : above)});
     }
   }
-  ctx.table("DLCC of each controller: PTP with delta = 0.02 m at t = 7 s, tracking with a 10 mm path bound and the "
-            "eq. (4.1) torque bounds",
+  ctx.table(fmt::format("DLCC of each controller: PTP with {}, tracking with a {:g} mm path bound and the eq. (4.1) "
+                        "torque bounds",
+                        ptp_reading(r.ptp_file, ptp), track.bound_m * 1e3),
             t, "data/table_dlcc_controllers.csv");
   ctx.table("The searches: closed-loop runs and whether a payload above a failure passed again", n,
             "data/table_dlcc_searches.csv");

@@ -1,6 +1,6 @@
 #pragma once
-// Shared pieces of `ismc reproduce` (src/reproduce/*.cpp): the runs, the DLCC searches, the report context.
-// Private to the reproduce sources.
+// Shared pieces of `ismc reproduce` (src/reproduce/*.cpp): the runs, the DLCC searches, the report context,
+// the facts the prose reads from the scenarios, and the paper's numbers. Private to the reproduce sources.
 
 #include <filesystem>
 #include <map>
@@ -33,11 +33,29 @@ inline constexpr const char* kBoundColour = "#7f7f7f";
 inline constexpr const char* kExtraColour = "#ff7f0e";  // a second ISMC case (heavier payload, other start)
 inline constexpr const char* kJointColours[6] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b"};
 
-// The paper's numbers (Table 3, Sections 6.2.1 and 6.2.2).
+// ---- the paper's numbers (only ever printed labelled as the paper's) ---------------------------------------
+
+// Table 3 and the DLCC of Sections 6.2.1 and 6.2.2.
 inline constexpr double kPaperSmcMaxU1 = 127.1296, kPaperSmcMaxU2 = 51.5406, kPaperSmcMaxErr = 0.0054;
 inline constexpr double kPaperIsmcMaxU1 = 6.8886, kPaperIsmcMaxU2 = 3.3870, kPaperIsmcMaxErr = 0.0023;
 inline constexpr double kPaperPtpDlccKg = 0.920, kPaperTrackDlccKg = 0.700;
+/// Section 6.1: the two-link arm's payload of Table 2 and the disturbance added to it (kg).
+inline constexpr double kPaperTwoLinkPayloadKg = 0.5, kPaperTwoLinkDisturbanceKg = 0.1;
+/// The motor the paper finds at its bound in the tracking DLCC (1-based) and which bound.
+inline constexpr int kPaperTrackBindingJoint = 3;
+inline constexpr const char* kPaperTrackBindingBound = "lower";
+
+/// The gains the paper gives: Section 6.1 (both joints of the two-link arm), Table 5 (6R point to point),
+/// Table 6 (6R tracking). A single value applies to every joint.
+enum class PaperGains { two_link_smc, two_link_ismc, table5, table6 };
+std::vector<ControllerSetting> paper_gains(PaperGains which);
+const char* paper_gains_source(PaperGains which);  ///< "Section 6.1", "Table 5", "Table 6"
+
+// ---- our settings of the DLCC searches ---------------------------------------------------------------------
+
 inline constexpr double kPtpDelta_m = 0.02, kTrackBound_m = 0.010;
+
+// ---- the runs and the searches -----------------------------------------------------------------------------
 
 /// One closed-loop run with its per-sample record (the columns of trajectory.csv).
 struct Run {
@@ -54,7 +72,6 @@ void run_traced(Run& run, const fs::path& scratch);
 
 /// A DLCC search as the report uses it: the options, and the result or why there is none.
 struct DlccOutcome {
-  std::string label;      ///< e.g. "ptp, whole run"
   ControllerType controller = ControllerType::ismc;
   DlccOptions options;
   bool computed = false;  ///< false: no number may be printed; `error` says why
@@ -72,8 +89,10 @@ struct Results {
   Scenario tl_smc_file, tl_ismc_file, ptp_file, track_file;
   Run tl_smc, tl_ismc, ptp_ismc, ptp_smc, track_ismc, track_on_path;
   Run ptp_at_dlcc, track_at_dlcc;  ///< ISMC at its computed DLCC (empty when it was not computed)
-  /// Keys: "<case>/<controller>", case one of ptp, ptp_end_of_motion, track_path_start, track_whole,
-  /// track_on_path_whole.
+  /// The tracking run from x(0) on the arm without armature, plant and controller model alike (result only).
+  Run track_no_armature;
+  /// Keys: "<case>/<controller>", case one of ptp, ptp_end_of_motion, ptp_no_armature, track_path_start,
+  /// track_whole, track_on_path_whole.
   std::map<std::string, DlccOutcome> dlcc;
   double compute_s = 0.0;
   int threads = 1;
@@ -100,24 +119,89 @@ struct Context {
   }
 };
 
-// Sections of the report (one source file each).
-void section_w(Context& ctx);
+// Sections of the report (one source file each, reproduce_differences split in two).
+void section_w(Context& ctx, const Results& r);
 void section_two_link(Context& ctx, const Results& r);
 void section_ptp(Context& ctx, const Results& r);
 void section_tracking(Context& ctx, const Results& r);
 void section_dlcc_table(Context& ctx, const Results& r);
 void section_differences(Context& ctx, const Results& r);
 
-// Small helpers.
+// ---- facts read from a scenario (reproduce_facts.cpp) -------------------------------------------------------
+
+/// Parameter `name` of the scenario's law on each joint: as the file gives it, else the law's default.
+/// Empty if the law has no parameter of that name.
+std::vector<double> param_values(const Scenario& sc, const std::string& name);
+/// "name = value, ..." for the parameters the file gives, in its order (values_text for each).
+std::string gains_text(const Scenario& sc);
+/// "name = default unit, ..." for the parameters of law t that are not in `except`.
+std::string defaults_text(ControllerType t, const std::vector<std::string>& except);
+/// Whether the scenario's law has the paper's gains `which` on every joint.
+bool has_paper_gains(const Scenario& sc, PaperGains which);
+/// "the paper's gains of Table 5" or "not the paper's gains of Table 5, which are ISMC lambda = 10, ...".
+std::string paper_gains_note(const Scenario& sc, PaperGains which);
+/// "2" when every value is the same, else "(10, 10, 10, 10, 50, 50)" (shortest decimals).
+std::string values_text(const std::vector<double>& v);
+/// "(0.0533, 0.4585, 0.4033)" with `digits` significant digits.
+std::string point_text(const Vec3<double>& p, int digits = 4);
+/// "(-0.1, -0.44, 0.2, 0.65, -1.1, 0)" (shortest decimals that read back).
+std::string joints_text(const Eigen::VectorXd& q);
+
+/// The reference's desired tool point at every sample.
+std::vector<Vec3<double>> desired_path(const Scenario& sc);
+/// Time (s) of the first sample after which the desired tool point no longer changes: the end of the motion.
+double motion_end_s(const Scenario& sc);
+/// Time (s) of the last sample of a complete run.
+double run_end_s(const Scenario& sc);
+/// Largest distance (m) of the reference's desired tool point from the paper's printed tracking polynomials
+/// (Section 6.2.2) at the same time.
+double deviation_from_paper_path(const Scenario& sc);
+/// Whether the plant starts on the reference's first sample, both at rest (|qd| <= 1e-9 rad/s).
+bool starts_at_rest_on_reference(const Scenario& sc);
+/// Whether the plant starts at rest.
+bool starts_at_rest(const Scenario& sc);
+
+/// A planar circle fitted to a path: centre, radius and how far the points stray from it.
+struct CircleFit {
+  Vec3<double> centre = Vec3<double>::Zero();
+  double radius = 0.0, radial_spread = 0.0;  ///< mean distance from the centre; max - min of it (m)
+  double turns = 0.0;                        ///< angle swept about the centre / 2 pi
+};
+CircleFit fit_circle(const std::vector<Vec3<double>>& path);
+/// "a circle of radius 0.5 m about (1, 0, 0) m, one turn in 11 s from rest to rest" or, for a path that is not
+/// a circle, its length and end points.
+std::string path_text(const Scenario& sc);
+
+/// "12 s at a 1 ms control period, RK4 with a 1 ms step".
+std::string sim_text(const Scenario& sc);
+/// "RK4 with a 1 ms step" or "Dormand-Prince (rtol ..., atol ...)".
+std::string integrator_text(const Scenario& sc);
+/// The sensor chain in words ("ideal sensors (...)" or what is quantised, filtered, delayed).
+std::string sensors_text(const Scenario& sc);
+/// Friction in words: none, or the model's coefficients.
+std::string friction_text(const Scenario& sc);
+
+// ---- small helpers (reproduce_common.cpp) ------------------------------------------------------------------
+
 std::string fmt_kg(double kg);                      ///< "0.920 kg"
 DlccOptions dlcc_options(DlccCriterion c, bool from_path_start);  ///< the settings of every search here
 std::string dlcc_text(const DlccOutcome& o);        ///< "0.921 kg" or "not computed (why)"
 std::string binding_text(const DlccOutcome& o);     ///< "torque bound, joint 3 (lower) at 1.234 s"
+/// Whether the search found a capacity that a run can carry (bracketed, above zero).
+bool has_capacity(const DlccOutcome& o) noexcept;
 std::vector<double> every(const std::vector<double>& v, std::size_t stride);  ///< v[0], v[stride], ... and the last
 std::vector<double> scaled(const std::vector<double>& v, double k);
+/// |p - p_des| per sample of a run's record, times `scale`.
+std::vector<double> tool_error(const Run& r, double scale = 1.0);
+/// First time the tool of a run is within `bound` of its desired point; NaN if never.
+double first_time_within(const Run& r, double bound);
+/// "completed (7 s)" or "**stopped** at t = ... (status, quantity, controller: ...)".
+std::string run_state(const Run& r);
 /// Reference colour and style helpers for Series.
 Series line(std::string csv, std::string cols, std::string title, std::string colour, double width = 1.6,
             int dash = 1);
 const char* controller_name(ControllerType t) noexcept;  ///< "SMC", "BL-SMC", "ISMC", "CTC", "PD"
+/// "agrees" or "does not agree", for the verdicts on the paper's statements.
+const char* verdict(bool agrees) noexcept;
 
 }  // namespace ismc::reproduce
