@@ -396,6 +396,49 @@ TEST(ReproduceReport, FullRunWritesAConsistentReport) {
   fs::remove_all(base_);
 }
 
+// ---- the text follows the examples ---------------------------------------------------------------------------
+
+/// Replaces the one occurrence of `from` in the file by `to`.
+void edit_file(const fs::path& file, const std::string& from, const std::string& to) {
+  std::string text = slurp(file);
+  const std::size_t at = text.find(from);
+  ASSERT_NE(at, std::string::npos) << file << ": " << from;
+  ASSERT_EQ(text.find(from, at + 1), std::string::npos) << file << ": more than one " << from;
+  text.replace(at, from.size(), to);
+  std::ofstream(file, std::ios::binary | std::ios::trunc) << text;
+}
+
+TEST(ReproduceReport, TheTextStatesWhatTheEditedExamplesRan) {
+  // Another lambda for the two-link ISMC, and another end point B and motion time for the 6R point-to-point
+  // run: the report must print the new values (and the paper's beside them), not the shipped ones.
+  const fs::path base = fs::temp_directory_path() / ("ismc_reproduce_edit_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  const fs::path examples = base / "examples";
+  fs::create_directories(base);
+  fs::copy(fs::path(ISMC_SOURCE_DIR) / "examples", examples, fs::copy_options::recursive);
+  edit_file(examples / "two_link_table3_ismc.yaml", "  lambda: 2 ", "  lambda: 3 ");
+  edit_file(examples / "iust6r_ptp.yaml", "  to: [0.5264, 0.07115, 0.5885]", "  to: [0.5, 0.07115, 0.5885]");
+  edit_file(examples / "iust6r_ptp.yaml", "  duration: 6\n", "  duration: 5\n");
+  const fs::path out = base / "rep";
+  const Proc p = run_ismc({"reproduce", "--examples", examples.string(), "--out", out.string()}, base);
+  ASSERT_EQ(p.code, 0) << p.err;
+  const std::string md = slurp(out / "report.md");
+  const auto has = [&](const std::string& s) { return md.find(s) != std::string::npos; };
+  // Section 6.1: the gains as run, and that they are not the paper's.
+  EXPECT_TRUE(has("ISMC: lambda = 3, f_b = 250, alpha = 50, beta = 500, gamma = 10, eps = 0.5, not the paper's "
+                  "gains of Section 6.1"));
+  EXPECT_FALSE(has("ISMC: lambda = 2,"));
+  // Section 6.2.1: the end point and the timing as run, the paper's beside them, and the DLCC read at the new end
+  // of the motion.
+  EXPECT_TRUE(has("to B(0.5, 0.07115, 0.5885) m in 5 s"));
+  EXPECT_TRUE(has("then 2 s at rest (the paper's: A(0.0533, 0.4585, 0.4033) m to B(0.5264, 0.07115, 0.5885) m in 6 s)"));
+  EXPECT_FALSE(has("to B(0.5264, 0.07115, 0.5885) m in 6 s by"));
+  EXPECT_TRUE(has("| DLCC, ISMC, delta = 0.02 m at t = 5 s, the end of the motion (kg) |"));
+  EXPECT_TRUE(has("Read at the end of the motion, t = 5 s, the DLCC is"));
+  EXPECT_TRUE(has("at the last sample of the run, t = 7 s, 2 s after the motion ends"));
+  fs::remove_all(base);
+}
+
 // ---- failure modes ------------------------------------------------------------------------------------------
 
 class ReproduceFailure : public ::testing::Test {
