@@ -1,7 +1,7 @@
 // `ismc reproduce` as a user runs it (the built program, ISMC_BINARY): the report, every figure and data file
 // it names, the tables against their CSVs, the paper's numbers, the embedded figures, Table 3 against an
-// independent `ismc simulate` run, and the failure modes (no gnuplot, a foreign folder, an interrupt), plus
-// the building blocks of io/report.hpp (base64 against RFC 4648, tables, the staged output folder).
+// independent `ismc simulate` run, and the failure modes (no gnuplot, a foreign folder, an interrupt). The
+// building blocks have their own tests beside io/ (text_format, document, csv_read, gnuplot, staged_directory).
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -20,7 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ismc/core/errors.hpp"
-#include "ismc/io/report.hpp"
+#include "ismc/io/staged_directory.hpp"
 
 namespace {
 
@@ -396,6 +396,49 @@ TEST(ReproduceReport, FullRunWritesAConsistentReport) {
   fs::remove_all(base_);
 }
 
+// ---- the text follows the examples ---------------------------------------------------------------------------
+
+/// Replaces the one occurrence of `from` in the file by `to`.
+void edit_file(const fs::path& file, const std::string& from, const std::string& to) {
+  std::string text = slurp(file);
+  const std::size_t at = text.find(from);
+  ASSERT_NE(at, std::string::npos) << file << ": " << from;
+  ASSERT_EQ(text.find(from, at + 1), std::string::npos) << file << ": more than one " << from;
+  text.replace(at, from.size(), to);
+  std::ofstream(file, std::ios::binary | std::ios::trunc) << text;
+}
+
+TEST(ReproduceReport, TheTextStatesWhatTheEditedExamplesRan) {
+  // Another lambda for the two-link ISMC, and another end point B and motion time for the 6R point-to-point
+  // run: the report must print the new values (and the paper's beside them), not the shipped ones.
+  const fs::path base = fs::temp_directory_path() / ("ismc_reproduce_edit_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  const fs::path examples = base / "examples";
+  fs::create_directories(base);
+  fs::copy(fs::path(ISMC_SOURCE_DIR) / "examples", examples, fs::copy_options::recursive);
+  edit_file(examples / "two_link_table3_ismc.yaml", "  lambda: 2 ", "  lambda: 3 ");
+  edit_file(examples / "iust6r_ptp.yaml", "  to: [0.5264, 0.07115, 0.5885]", "  to: [0.5, 0.07115, 0.5885]");
+  edit_file(examples / "iust6r_ptp.yaml", "  duration: 6\n", "  duration: 5\n");
+  const fs::path out = base / "rep";
+  const Proc p = run_ismc({"reproduce", "--examples", examples.string(), "--out", out.string()}, base);
+  ASSERT_EQ(p.code, 0) << p.err;
+  const std::string md = slurp(out / "report.md");
+  const auto has = [&](const std::string& s) { return md.find(s) != std::string::npos; };
+  // Section 6.1: the gains as run, and that they are not the paper's.
+  EXPECT_TRUE(has("ISMC: lambda = 3, f_b = 250, alpha = 50, beta = 500, gamma = 10, eps = 0.5, not the paper's "
+                  "gains of Section 6.1"));
+  EXPECT_FALSE(has("ISMC: lambda = 2,"));
+  // Section 6.2.1: the end point and the timing as run, the paper's beside them, and the DLCC read at the new end
+  // of the motion.
+  EXPECT_TRUE(has("to B(0.5, 0.07115, 0.5885) m in 5 s"));
+  EXPECT_TRUE(has("then 2 s at rest (the paper's: A(0.0533, 0.4585, 0.4033) m to B(0.5264, 0.07115, 0.5885) m in 6 s)"));
+  EXPECT_FALSE(has("to B(0.5264, 0.07115, 0.5885) m in 6 s by"));
+  EXPECT_TRUE(has("| DLCC, ISMC, delta = 0.02 m at t = 5 s, the end of the motion (kg) |"));
+  EXPECT_TRUE(has("Read at the end of the motion, t = 5 s, the DLCC is"));
+  EXPECT_TRUE(has("at the last sample of the run, t = 7 s, 2 s after the motion ends"));
+  fs::remove_all(base);
+}
+
 // ---- failure modes ------------------------------------------------------------------------------------------
 
 class ReproduceFailure : public ::testing::Test {
@@ -437,66 +480,6 @@ TEST_F(ReproduceFailure, AnInterruptedRunLeavesNoReport) {
   EXPECT_EQ(p.signal, SIGINT) << "exit " << p.code << ": " << p.err;
   EXPECT_FALSE(fs::exists(out));
   EXPECT_TRUE(leftovers(out).empty());
-}
-
-// ---- building blocks ----------------------------------------------------------------------------------------
-
-TEST(ReportBase64, Rfc4648TestVectors) {
-  using ismc::report::base64_encode;
-  EXPECT_EQ(base64_encode(""), "");
-  EXPECT_EQ(base64_encode("f"), "Zg==");
-  EXPECT_EQ(base64_encode("fo"), "Zm8=");
-  EXPECT_EQ(base64_encode("foo"), "Zm9v");
-  EXPECT_EQ(base64_encode("foob"), "Zm9vYg==");
-  EXPECT_EQ(base64_encode("fooba"), "Zm9vYmE=");
-  EXPECT_EQ(base64_encode("foobar"), "Zm9vYmFy");
-  const std::string all = [] {
-    std::string s;
-    for (int i = 0; i < 256; ++i) s.push_back(static_cast<char>(i));
-    return s;
-  }();
-  EXPECT_EQ(decode_base64(base64_encode(all)), all);
-}
-
-TEST(ReportTable, MarkdownShowsRoundedNumbersAndCsvKeepsThemExactly) {
-  using ismc::report::Cell;
-  ismc::report::Table t;
-  t.header = {"name", "value"};
-  t.rows.push_back({Cell::str("a|b"), Cell::num(0.1 + 0.2, 4)});
-  t.rows.push_back({Cell::str("with, comma"), Cell::num(2.5e-5, 4)});
-  EXPECT_EQ(t.markdown(), "| name | value |\n|---|---:|\n| a\\|b | 0.3000 |\n| with, comma | 2.50e-05 |\n");
-  EXPECT_EQ(t.csv(), "name,value\na|b,0.30000000000000004\n\"with, comma\",2.5e-05\n");
-}
-
-TEST(ReportStagedDirectory, ReplacesOnlyItsOwnReportsAndCleansUp) {
-  const fs::path base = fs::temp_directory_path() / ("ismc_staged_" + std::to_string(::getpid()));
-  fs::remove_all(base);
-  fs::create_directories(base);
-  const fs::path target = base / "out";
-  {
-    ismc::report::StagedDirectory s(target);  // never committed: nothing stays
-    std::ofstream(s.path() / "x.txt") << "x";
-  }
-  EXPECT_FALSE(fs::exists(target));
-  EXPECT_TRUE(leftovers(target).empty());
-  {
-    ismc::report::StagedDirectory s(target);
-    std::ofstream(s.path() / "first.txt") << "1";
-    s.commit();
-  }
-  EXPECT_TRUE(fs::exists(target / "first.txt"));
-  {
-    ismc::report::StagedDirectory s(target);  // an earlier report: replaced
-    std::ofstream(s.path() / "second.txt") << "2";
-    s.commit();
-  }
-  EXPECT_FALSE(fs::exists(target / "first.txt"));
-  EXPECT_TRUE(fs::exists(target / "second.txt"));
-  EXPECT_TRUE(leftovers(target).empty());
-  fs::remove(target / ismc::report::kReportMark);  // now a folder of someone else's
-  EXPECT_THROW(ismc::report::StagedDirectory{target}, ismc::InputError);
-  EXPECT_TRUE(fs::exists(target / "second.txt"));
-  fs::remove_all(base);
 }
 
 }  // namespace
