@@ -10,13 +10,13 @@
 #include <cstdlib>
 #include <cstring>
 #include <iterator>
-#include <thread>
 #include <vector>
 
 #include <fmt/compile.h>
 #include <fmt/format.h>
 
 #include "ismc/core/errors.hpp"
+#include "ismc/run/parallel.hpp"
 
 namespace ismc {
 
@@ -132,41 +132,35 @@ void write_trajectory_csv(const std::string& path, const Trace& trace) {
   AtomicFile file(path);
   fmt::memory_buffer header;
   append_header(header, trace.dof());
-  // Formatting the numbers is most of the cost, so the rows are cut in two: a second thread formats the later
-  // half into memory while this one formats the first half and writes it in chunks of 256 KiB (one reused
-  // buffer: it stays in the cache, and each write hands the kernel a large block); then the second half is
-  // written. The file is the same, byte for byte, as one thread would make (tests/io/trajectory_csv_test.cpp).
-  // Short runs stay on one thread.
+  // Formatting the numbers is most of the cost, so the rows are cut in two: one job formats the later half into
+  // memory while the other formats the first half and writes it in chunks of 256 KiB (one reused buffer: it
+  // stays in the cache, and each write hands the kernel a large block); then the second half is written. The
+  // file is the same, byte for byte, as one thread would make (tests/io/trajectory_csv_test.cpp). Short runs
+  // stay on one job.
   constexpr std::size_t kSplitRows = 1000;
   const std::size_t rows = trace.rows(), row_chars = max_row_chars(trace);
   const std::size_t half = rows >= kSplitRows ? rows / 2 : rows;
   fmt::memory_buffer later;
-  std::thread helper;
-  if (half < rows) {
-    helper = std::thread([&trace, &later, half, rows, row_chars] {
+  // Job 0 formats and writes the first half, job 1 formats the later half (both on the host's pool).
+  run_parallel(half < rows ? 2 : 1, 2, [&](std::size_t job, int) {
+    if (job == 1) {
       later.reserve((rows - half) * row_chars);
       for (std::size_t k = half; k < rows; ++k) append_row(later, trace, k);
-    });
-  }
-  struct Join {
-    std::thread& t;
-    ~Join() {
-      if (t.joinable()) t.join();
+      return;
     }
-  } join{helper};
-  constexpr std::size_t kChunk = std::size_t{1} << 18;
-  std::vector<char> chunk(kChunk + row_chars);
-  char* const begin = chunk.data();
-  char* p = std::copy(header.data(), header.data() + header.size(), begin);
-  for (std::size_t k = 0; k < half; ++k) {
-    p = format_row(p, trace, k);
-    if (static_cast<std::size_t>(p - begin) >= kChunk) {
-      file.write(begin, static_cast<std::size_t>(p - begin));
-      p = begin;
+    constexpr std::size_t kChunk = std::size_t{1} << 18;
+    std::vector<char> chunk(kChunk + row_chars);
+    char* const begin = chunk.data();
+    char* p = std::copy(header.data(), header.data() + header.size(), begin);
+    for (std::size_t k = 0; k < half; ++k) {
+      p = format_row(p, trace, k);
+      if (static_cast<std::size_t>(p - begin) >= kChunk) {
+        file.write(begin, static_cast<std::size_t>(p - begin));
+        p = begin;
+      }
     }
-  }
-  file.write(begin, static_cast<std::size_t>(p - begin));
-  if (helper.joinable()) helper.join();
+    file.write(begin, static_cast<std::size_t>(p - begin));
+  });
   file.write(later.data(), later.size());
   file.commit();
 }

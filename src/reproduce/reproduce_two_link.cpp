@@ -95,8 +95,8 @@ void figure8(Context& ctx, const Run& smc, const Run& ismc) {
   p.equal_axes = true;
   p.key = "center center";
   p.series.push_back(line(csv, "2:3", "desired path", kRefColour, 1.2, 2));
-  p.series.push_back(line(csv, "4:5", "SMC", kSmcColour, 2.0));
-  p.series.push_back(line(csv, "6:7", "ISMC", kIsmcColour, 1.4, 1));
+  p.series.push_back(line(csv, "4:5", controller_name(smc.scenario.controller), kSmcColour, 2.0));
+  p.series.push_back(line(csv, "6:7", controller_name(ismc.scenario.controller), kIsmcColour, 1.4, 1));
   f.panels.push_back(p);
   const double size = extent(desired_path(ismc.scenario));
   const double worst = std::max(smc.result.max_ee_error, ismc.result.max_ee_error);
@@ -124,8 +124,8 @@ void figure9(Context& ctx, const Run& smc, const Run& ismc) {
   p.ylabel = "|p - p_d| (mm)";
   p.log_y = true;
   p.key = "bottom right";
-  p.series.push_back(line(csv, "1:2", "SMC", kSmcColour, 1.2));
-  p.series.push_back(line(csv, "1:3", "ISMC", kIsmcColour, 1.8));
+  p.series.push_back(line(csv, "1:2", controller_name(smc.scenario.controller), kSmcColour, 1.2));
+  p.series.push_back(line(csv, "1:3", controller_name(ismc.scenario.controller), kIsmcColour, 1.8));
   f.panels.push_back(p);
   ctx.figure(f,
              fmt::format("Fig. 9 (paper) / ours: distance of the tool from the desired point (log scale). Ours peak "
@@ -155,8 +155,8 @@ void figure10(Context& ctx, const Run& smc, const Run& ismc) {
     whole.title = "whole run";
     whole.xlabel = "t (s)";
     whole.ylabel = fmt::format("u_{{corr,{}}} (N m)", j);
-    whole.series.push_back(line(csv, cs, "SMC", kSmcColour, 0.8));
-    whole.series.push_back(line(csv, ci, "ISMC", kIsmcColour, 2.0));
+    whole.series.push_back(line(csv, cs, controller_name(smc.scenario.controller), kSmcColour, 0.8));
+    whole.series.push_back(line(csv, ci, controller_name(ismc.scenario.controller), kIsmcColour, 2.0));
     Panel zoom = whole;
     zoom.title = fmt::format("zoom: t = {:.2f} ... {:.2f} s (each sample is {:g} ms)", kZoom.first, kZoom.second,
                              ismc.scenario.period_s * 1e3);
@@ -174,10 +174,10 @@ void figure10(Context& ctx, const Run& smc, const Run& ismc) {
 void table3(Context& ctx, const Run& smc, const Run& ismc) {
   Table t;
   t.header = {"method", "max |u1| (N m)", "paper", "max |u2| (N m)", "paper", "maximum error (m)", "paper"};
-  t.rows.push_back({Cell::str("SMC"), Cell::num(smc.result.max_abs_torque(0), 4), Cell::num(kPaperSmcMaxU1, 4),
+  t.rows.push_back({Cell::str(controller_name(smc.scenario.controller)), Cell::num(smc.result.max_abs_torque(0), 4), Cell::num(kPaperSmcMaxU1, 4),
                     Cell::num(smc.result.max_abs_torque(1), 4), Cell::num(kPaperSmcMaxU2, 4),
                     Cell::num(smc.result.max_ee_error, 4), Cell::num(kPaperSmcMaxErr, 4)});
-  t.rows.push_back({Cell::str("ISMC"), Cell::num(ismc.result.max_abs_torque(0), 4), Cell::num(kPaperIsmcMaxU1, 4),
+  t.rows.push_back({Cell::str(controller_name(ismc.scenario.controller)), Cell::num(ismc.result.max_abs_torque(0), 4), Cell::num(kPaperIsmcMaxU1, 4),
                     Cell::num(ismc.result.max_abs_torque(1), 4), Cell::num(kPaperIsmcMaxU2, 4),
                     Cell::num(ismc.result.max_ee_error, 4), Cell::num(kPaperIsmcMaxErr, 4)});
   ctx.table("Table 3: maximum joint torques and maximum tool error, ours beside the paper's", t,
@@ -198,13 +198,13 @@ void table3_ratios(Context& ctx, const Run& smc, const Run& ismc) {
                     Cell::num(ratio(smc.result.max_ee_error, ismc.result.max_ee_error), 2),
                     Cell::num(kPaperSmcMaxErr / kPaperIsmcMaxErr, 2)});
   for (int j = 0; j < 2; ++j) {
-    t.rows.push_back({Cell::str(fmt::format("chattering index of u{}, SMC (N m/s)", j + 1)),
+    t.rows.push_back({Cell::str(fmt::format("chattering index of u{}, {} (N m/s)", j + 1, controller_name(smc.scenario.controller))),
                       Cell::num(smc.result.chattering_index(j), 2), Cell::str("not given")});
-    t.rows.push_back({Cell::str(fmt::format("chattering index of u{}, ISMC (N m/s)", j + 1)),
+    t.rows.push_back({Cell::str(fmt::format("chattering index of u{}, {} (N m/s)", j + 1, controller_name(ismc.scenario.controller))),
                       Cell::num(ismc.result.chattering_index(j), 4), Cell::str("not given")});
   }
-  t.rows.push_back({Cell::str("RMS tool error, SMC (m)"), Cell::num(smc.result.rms_ee_error, 6), Cell::str("not given")});
-  t.rows.push_back({Cell::str("RMS tool error, ISMC (m)"), Cell::num(ismc.result.rms_ee_error, 6), Cell::str("not given")});
+  t.rows.push_back({Cell::str(fmt::format("RMS tool error, {} (m)", controller_name(smc.scenario.controller))), Cell::num(smc.result.rms_ee_error, 6), Cell::str("not given")});
+  t.rows.push_back({Cell::str(fmt::format("RMS tool error, {} (m)", controller_name(ismc.scenario.controller))), Cell::num(ismc.result.rms_ee_error, 6), Cell::str("not given")});
   ctx.table("Table 3, continued: SMC over ISMC, and the chattering index (total variation of the command per "
             "second)",
             t, "data/table3_ratios.csv");

@@ -12,8 +12,9 @@
 ///   (the paper: 10 mm).
 /// The payload is the plant's (Scenario::robot.payload.mass, a point mass at the model's payload offset); the
 /// controller keeps the scenario's nominal payload, so the payload is the uncertainty the controller has to
-/// reject. Each payload is one closed-loop run of run_scenario(); runs are independent and go to a pool of
-/// threads (each owns its copy of the scenario, and run_scenario builds its own model, controller and data).
+/// reject. Each payload is one closed-loop run of run_scenario() whose trace the criterion reads; runs are
+/// independent and go to the host's thread pool (run/parallel.hpp; each worker owns its copy of the scenario
+/// and its trace storage, and run_scenario builds its own model, controller and data).
 ///
 /// Search (Fig. 4 raises the load step by step): a coarse scan m = 0, step, 2 step, ... up to max_kg that goes
 /// on extra_steps beyond the first failure to see whether a heavier payload passes again (a non-monotonic
