@@ -25,13 +25,20 @@ constexpr int kSubsteps = 4;    // RK4 steps per period
 
 struct Arm2 {
   static constexpr int N = 2;
-  static Model<double, 2> model() { return test::description("two_link").model<double, 2>(); }
+  /// One model for the run (controllers refer to their nominal model, which must outlive them).
+  static const Model<double, 2>& model() {
+    static const Model<double, 2> m = test::description("two_link").model<double, 2>();
+    return m;
+  }
   static VecN<double, 2> target() { return {0.4, 1.0}; }
   static VecN<double, 2> initial_error() { return {0.3, -0.25}; }
 };
 struct Arm6 {
   static constexpr int N = 6;
-  static Model<double, 6> model() { return test::description("iust6r").model<double, 6>(); }
+  static const Model<double, 6>& model() {
+    static const Model<double, 6> m = test::description("iust6r").model<double, 6>();
+    return m;
+  }
   // The paper's initial state of Section 6.2.2 as the target.
   static VecN<double, 6> target() { return (VecN<double, 6>() << -0.1, -0.44, 0.2, 0.65, -1.1, 0.0).finished(); }
   static VecN<double, 6> initial_error() { return (VecN<double, 6>() << 0.3, -0.2, 0.25, -0.3, 0.2, -0.25).finished(); }
@@ -369,7 +376,10 @@ template <typename C> void reaching_condition_holds_outside_the_layer(C& ctrl, d
   EXPECT_GT(outside, 150);
 }
 
-Model<double, 2> nominal_without_payload() { return Arm2::model().with_payload(Payload<double>{}); }
+const Model<double, 2>& nominal_without_payload() {
+  static const Model<double, 2> m = Arm2::model().with_payload(Payload<double>{});
+  return m;
+}
 
 TEST(ClosedLoop, SmcReachingConditionWithPayloadMismatch) {
   Smc<double, 2> ctrl(nominal_without_payload(), SmcParams<double, 2>{});  // K = 10, lambda = 2

@@ -53,7 +53,8 @@ TYPED_TEST(FloatController, MatchesDoubleWithinFloatRounding) {
   const typename D::Params pd = to_double<typename F::Params, typename D::Params>(pf);
   F cf(mf, pf);
   // The double controller gets a model built from the float numbers, so that only arithmetic differs.
-  D cd(mf.template cast<double>(), pd);
+  const Model<double, 6> mfd = mf.template cast<double>();
+  D cd(mfd, pd);
   std::mt19937 rng(6);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
   double worst = 0.0;

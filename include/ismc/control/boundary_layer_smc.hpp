@@ -45,6 +45,7 @@ class BoundaryLayerSmc : public detail::ControllerBase<S, N, BoundaryLayerSmcPar
   using Params = BoundaryLayerSmcParams<S, N>;
 
   BoundaryLayerSmc(const Model<S, N>& nominal, const Params& params) : Base(nominal, params) {}
+  BoundaryLayerSmc(Model<S, N>&&, const Params&) = delete;  ///< the model must outlive the controller
 
   Status update(const ControlInput<S, N>& in, ControlOutput<S, N>& out) noexcept {
     using std::abs;

@@ -44,6 +44,7 @@ class ComputedTorque : public detail::ControllerBase<S, N, ComputedTorqueParams<
   using Params = ComputedTorqueParams<S, N>;
 
   ComputedTorque(const Model<S, N>& nominal, const Params& params) : Base(nominal, params) {}
+  ComputedTorque(Model<S, N>&&, const Params&) = delete;  ///< the model must outlive the controller
 
   Status update(const ControlInput<S, N>& in, ControlOutput<S, N>& out) noexcept {
     if (const Status st = this->accept(in, out); st != Status::ok) return st;

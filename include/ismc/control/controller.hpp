@@ -2,7 +2,13 @@
 /// @file
 /// What every joint controller of ismc shares: the input and output of one control sample, the C++20
 /// concept JointController that the simulator, the DLCC search and the firmware task accept, and the
-/// non-virtual base that holds the nominal model, its workspace and the validated parameters.
+/// non-virtual base that refers to the nominal model and holds its own workspace and the validated parameters.
+///
+/// Model and Data (CONVENTIONS.md; Pinocchio shares its Model the same way): a controller keeps a const
+/// reference to the nominal model it was built from, never a copy, so that the firmware and its controller
+/// hold one Model in RAM. The model must outlive the controller; a constructor from a temporary Model is
+/// deleted in every law, so `Ismc<double, 6> c(plant.with_payload(p), params)` does not compile (name the
+/// model first). Each controller has its own Data workspace: two controllers may share one Model, not a Data.
 ///
 /// Sign conventions (all controllers): tracking error e = q - q_des, e_dot = qd - qd_des (the paper's
 /// x~ = x - x_d, eq. (2.3)); sliding variable s = e_dot + Lambda e (eq. (2.4)); the command tau is the joint
@@ -65,7 +71,8 @@ template <typename S, int N> struct ControlOutput {
 };
 
 /// The shape every controller has (CONVENTIONS.md, "One controller shape"): built from the nominal model
-/// (a Model copy carrying the payload estimate) and validated parameters; reset() and update() are noexcept
+/// (a Model carrying the payload estimate, which the controller refers to and which must outlive it) and
+/// validated parameters; reset() and update() are noexcept
 /// and allocate nothing; update returns a Status and, unless it is ok, a zero torque.
 template <typename C>
 concept JointController =
@@ -101,7 +108,8 @@ template <typename S, int N> Status check_input(const ControlInput<S, N>& in) no
 }
 
 /// State and plumbing shared by the five controllers (non-virtual; each controller derives from it and
-/// supplies update()). Holds the nominal model by value, its own Data workspace and the parameters.
+/// supplies update()). Refers to the nominal model (a const reference: the caller keeps the Model alive for
+/// the controller's lifetime), holds its own Data workspace and the parameters.
 template <typename S, int N, typename P> class ControllerBase {
  public:
   using Scalar = S;
@@ -113,6 +121,8 @@ template <typename S, int N, typename P> class ControllerBase {
   /// NaN gain from a link or a file ends in a zero torque, never in a NaN one).
   ControllerBase(const Model<S, N>& nominal, const P& params)
       : model_(nominal), data_(model_), params_(params), params_status_(params.validate()) {}
+  /// A temporary model would dangle: the controller keeps a reference.
+  ControllerBase(Model<S, N>&&, const P&) = delete;
 
   const Model<S, N>& nominal() const noexcept { return model_; }
   const P& params() const noexcept { return params_; }
@@ -191,7 +201,7 @@ template <typename S, int N, typename P> class ControllerBase {
     return st;
   }
 
-  Model<S, N> model_;
+  const Model<S, N>& model_;  ///< the nominal model (not owned)
   Data<S, N> data_;
   P params_;
   Status params_status_ = Status::ok;

@@ -105,6 +105,7 @@ template <typename S, int N> class Ismc : public detail::ControllerBase<S, N, Is
   using Params = IsmcParams<S, N>;
 
   Ismc(const Model<S, N>& nominal, const Params& params) : Base(nominal, params) {}
+  Ismc(Model<S, N>&&, const Params&) = delete;  ///< the model must outlive the controller
 
   Status update(const ControlInput<S, N>& in, ControlOutput<S, N>& out) noexcept {
     using std::abs;

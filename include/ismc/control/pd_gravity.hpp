@@ -42,6 +42,7 @@ template <typename S, int N> class PdGravity : public detail::ControllerBase<S, 
   using Params = PdGravityParams<S, N>;
 
   PdGravity(const Model<S, N>& nominal, const Params& params) : Base(nominal, params) {}
+  PdGravity(Model<S, N>&&, const Params&) = delete;  ///< the model must outlive the controller
 
   /// Writes tau, tau_eq = g^(q), tau_corr = -Kp e - Kd e_dot into out; s = 0.
   Status update(const ControlInput<S, N>& in, ControlOutput<S, N>& out) noexcept {

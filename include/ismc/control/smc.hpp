@@ -95,6 +95,7 @@ template <typename S, int N> class Smc : public detail::ControllerBase<S, N, Smc
   using Params = SmcParams<S, N>;
 
   Smc(const Model<S, N>& nominal, const Params& params) : Base(nominal, params) {}
+  Smc(Model<S, N>&&, const Params&) = delete;  ///< the model must outlive the controller
 
   Status update(const ControlInput<S, N>& in, ControlOutput<S, N>& out) noexcept {
     if (const Status st = this->accept(in, out); st != Status::ok) return st;
