@@ -1,6 +1,8 @@
-// ADC count to angle: the default calibration reproduces the simulator's ADC model (sim/sensors.hpp, an
-// independent implementation of the same converter), the valid window is exactly the counts whose angle is
-// inside the requested range, and an out-of-window count is reported with its joint.
+// ADC count to angle: a linear calibration reproduces the converter model written out here (angle =
+// range_min + round((q - range_min) / step) * step, clamped to the converter's counts; the simulator's ADC
+// model), the valid window is exactly the counts whose angle is inside the requested range, an out-of-window
+// count is reported with its joint, and default_calibration() is the linear converter with the joint limits
+// widened by kAdcMarginRad, widened in the model's own scalar.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,17 +10,20 @@
 #include <random>
 
 #include "ismc/drive/adc.hpp"
-#include "ismc/sim/sensors.hpp"
+#include "ismc/model/builtin.hpp"
 
 namespace ismc::drive {
 namespace {
 
+/// The converter model: nearest count of a 12-bit grid over [lo, hi], saturating at the ends, back to radians.
+double converter_model(double lo, double hi, double q) {
+  const double step = (hi - lo) / 4095.0;
+  double count = std::round((q - lo) / step);
+  count = count < 0.0 ? 0.0 : (count > 4095.0 ? 4095.0 : count);
+  return lo + count * step;
+}
+
 TEST(Adc, MatchesTheSimulatorsConverter) {
-  SensorOptions<double, 1> o;
-  o.quantize = true;
-  o.range_min(0) = -2.6;
-  o.range_max(0) = 2.6;
-  Sensors<double, 1> sim(o);
   const JointCalibration<double> c = linear_calibration<double>(-2.6, 2.6, 12, -10.0, 10.0);
   EXPECT_EQ(c.count_min, 0);
   EXPECT_EQ(c.count_max, 4095);
@@ -27,7 +32,7 @@ TEST(Adc, MatchesTheSimulatorsConverter) {
   for (int k = 0; k < 20000; ++k) {
     const double q = u(rng);
     const std::uint16_t n = angle_to_count(c, q, 4095);
-    ASSERT_NEAR(c.angle(n), sim.quantize(0, q), 1e-12) << "q = " << q;
+    ASSERT_NEAR(c.angle(n), converter_model(-2.6, 2.6, q), 1e-12) << "q = " << q;
   }
 }
 
@@ -76,6 +81,46 @@ TEST(Adc, CheckRefusesUnusableCalibrations) {
   Status why = Status::ok;
   EXPECT_EQ(cal.check(&why), 1);
   EXPECT_EQ(why, Status::invalid_parameter);
+}
+
+TEST(Adc, DefaultCalibrationIsTheLinearConverterWithTheMargin) {
+  EXPECT_NEAR(kAdcMarginRad, 5.0 * 3.14159265358979323846 / 180.0, 1e-12);  // 5 degrees, 10 digits
+  const Model<double, 6> md = builtin_model("iust6r")->model<double, 6>();
+  const Model<float, 6> mf = md.cast<float>();
+  constexpr float pi = 3.14159265358979323846f;
+  const VecN<float, 6> lo = VecN<float, 6>::Constant(-pi), hi = VecN<float, 6>::Constant(pi);
+  // The firmware's form (a float model: the limits widened in float) and a PIL host's (a double model:
+  // widened in double, then rounded), each against the calibration written out with the margin.
+  const AdcCalibration<float, 6> f = default_calibration<float, 6>(mf, lo, hi, 12);
+  const AdcCalibration<float, 6> h = default_calibration<float, 6>(md, lo, hi, 12);
+  for (int i = 0; i < 6; ++i) {
+    const JointCalibration<float> ef = linear_calibration<float>(-pi, pi, 12, mf.link(i).q_min - 0.0872664626f,
+                                                                 mf.link(i).q_max + 0.0872664626f);
+    const JointCalibration<float> eh = linear_calibration<float>(
+        -pi, pi, 12, static_cast<float>(md.link(i).q_min - 0.0872664626), static_cast<float>(md.link(i).q_max + 0.0872664626));
+    for (const auto& [got, want] : {std::pair{f.joint[i], ef}, std::pair{h.joint[i], eh}}) {
+      EXPECT_EQ(got.offset_rad, want.offset_rad) << i;
+      EXPECT_EQ(got.gain_rad_per_count, want.gain_rad_per_count) << i;
+      EXPECT_EQ(got.count_min, want.count_min) << i;
+      EXPECT_EQ(got.count_max, want.count_max) << i;
+    }
+    // Both limits read as valid angles; the converter's ends (a broken wire, a short) do not.
+    EXPECT_TRUE(f.joint[i].valid(angle_to_count(f.joint[i], mf.link(i).q_min, 4095))) << i;
+    EXPECT_TRUE(f.joint[i].valid(angle_to_count(f.joint[i], mf.link(i).q_max, 4095))) << i;
+    EXPECT_FALSE(f.joint[i].valid(0)) << i;
+    EXPECT_FALSE(f.joint[i].valid(4095)) << i;
+  }
+  EXPECT_EQ(f.check(), -1);
+}
+
+TEST(Adc, WideConvertersKeepTheirStepAndClampTheWindow) {
+  // 20 bits: the step is that of 2^20 - 1 counts; the 16-bit window saturates at 65535.
+  const JointCalibration<double> c = linear_calibration<double>(-1.0, 1.0, 20, -1.0, 1.0);
+  EXPECT_EQ(c.gain_rad_per_count, 2.0 / 1048575.0);
+  EXPECT_EQ(c.count_min, 0);
+  EXPECT_EQ(c.count_max, 65535);
+  // 12 bits unchanged: the step of 4095 counts.
+  EXPECT_EQ(linear_calibration<double>(-1.0, 1.0, 12, -1.0, 1.0).gain_rad_per_count, 2.0 / 4095.0);
 }
 
 }  // namespace

@@ -5,16 +5,18 @@
 ///   q_i = offset_i + gain_i * count_i,
 /// valid only for count_min_i <= count_i <= count_max_i: a reading outside that window (a broken wire
 /// reads 0, a short full scale, a joint past its end stop) is a fault, never an angle.
-/// The default calibration maps counts 0..2^bits-1 linearly onto [range_min, range_max] exactly as the
-/// simulator's ADC model (sim/sensors.hpp: angle = range_min + count * step), so that a count computed by
-/// the host in a processor-in-the-loop run gives the angle the host's own sensor model would.
-/// Header-only, no heap; float on the firmware.
+/// The default calibration (default_calibration below, the one the firmware boots with and the one a
+/// processor-in-the-loop host sends) maps counts 0..2^bits-1 linearly onto [range_min, range_max] (angle =
+/// range_min + count * step, the simulator's ADC model) and takes a count as an angle only within the joint
+/// limits widened by kAdcMarginRad.
+/// MCU-safe: header-only, no heap, no exceptions; float on the firmware.
 
 #include <cmath>
 #include <cstdint>
 
 #include "ismc/core/status.hpp"
 #include "ismc/core/types.hpp"
+#include "ismc/model/model.hpp"
 
 namespace ismc::drive {
 
@@ -47,12 +49,15 @@ std::uint16_t angle_to_count(const JointCalibration<S>& c, S q, std::uint16_t fu
 /// A converter of `bits` resolution spread linearly over [range_min, range_max] (count 0 at range_min, full
 /// scale at range_max); valid counts are those whose angle lies in [valid_min, valid_max] (e.g. the joint
 /// limits with a margin), intersected with 0..full scale.
+/// Counts are 16 bits wide: for bits > 16 the step is that of `bits` and the valid window is clamped to
+/// 0..65535 (such a converter is usable by the angles-in path of pipeline::Sensing, which quantises in S).
 template <typename S>
 JointCalibration<S> linear_calibration(S range_min, S range_max, int bits, S valid_min, S valid_max) noexcept {
   JointCalibration<S> c;
-  const auto full = static_cast<std::uint16_t>((1u << bits) - 1u);
+  const std::uint32_t full_bits = (std::uint32_t{1} << bits) - 1u;
+  const auto full = static_cast<std::uint16_t>(full_bits > 0xFFFFu ? 0xFFFFu : full_bits);
   c.offset_rad = range_min;
-  c.gain_rad_per_count = (range_max - range_min) / S(full);
+  c.gain_rad_per_count = (range_max - range_min) / S(full_bits);
   // Counts whose angle is inside [valid_min, valid_max]; with a negative gain the ends swap.
   S lo = (valid_min - range_min) / c.gain_rad_per_count, hi = (valid_max - range_min) / c.gain_rad_per_count;
   if (lo > hi) {
@@ -91,5 +96,28 @@ template <typename S, int N> struct AdcCalibration {
     return -1;
   }
 };
+
+/// Margin beyond each joint limit inside which an ADC reading is still taken as an angle (rad, 5 degrees): a
+/// joint that overshoots its limit a little is still measured; a broken wire or a short is not.
+inline constexpr double kAdcMarginRad = 0.0872664626;
+
+/// The default calibration of every joint of `model`: a converter of `bits` (1..24) spread linearly over
+/// [range_min(i), range_max(i)] (count 0 at range_min), valid within [q_min - kAdcMarginRad, q_max +
+/// kAdcMarginRad] of the model's joint limits. The limits are widened in the model's scalar M and then
+/// rounded to S, so the firmware (M = S = float) and a PIL host (M = double, S = float) each get the window
+/// they had before this function existed. Used by the firmware's default (firmware/app/config.hpp) and by the
+/// calibration a PIL host sends (src/pil/pil_run.cpp).
+template <typename S, int N, typename M>
+AdcCalibration<S, N> default_calibration(const Model<M, N>& model, const VecN<S, N>& range_min,
+                                         const VecN<S, N>& range_max, int bits) noexcept {
+  AdcCalibration<S, N> c;
+  const M margin = static_cast<M>(kAdcMarginRad);
+  for (int i = 0; i < N; ++i) {
+    const LinkParams<M>& l = model.link(i);
+    c.joint[i] = linear_calibration<S>(range_min(i), range_max(i), bits, static_cast<S>(l.q_min - margin),
+                                       static_cast<S>(l.q_max + margin));
+  }
+  return c;
+}
 
 }  // namespace ismc::drive
