@@ -132,5 +132,30 @@ TEST(Safety, FaultNamesAreDistinct) {
       EXPECT_STRNE(to_string(static_cast<Fault>(i)), to_string(static_cast<Fault>(j)));
 }
 
+// The names are part of the PIL summary (its `fault` value and the keys of `firmware.faults`, docs/pil.md):
+// written out here as documented, in wire order.
+TEST(Safety, FaultNamesAreTheDocumentedWords) {
+  constexpr const char* kNames[kFaultCount] = {"none",       "stop_command",      "link_timeout",
+                                               "adc_range",  "non_finite",        "controller_status",
+                                               "parameter_refused", "deadline_miss", "watchdog_reset"};
+  for (int i = 0; i < kFaultCount; ++i) EXPECT_STREQ(to_string(static_cast<Fault>(i)), kNames[i]) << i;
+  EXPECT_STREQ(to_string(static_cast<Fault>(kFaultCount)), "unknown");
+  EXPECT_STREQ(to_string(static_cast<Fault>(255)), "unknown");
+  static_assert(to_string(Fault::adc_range)[0] == 'a', "to_string(Fault) is constexpr");
+}
+
+TEST(Safety, GateZeroesDutiesOfAnyScalar) {
+  SafetyMonitor s;
+  double d[3] = {0.5, -0.25, 1.0};
+  s.gate(d, 3);
+  for (double v : d) EXPECT_EQ(v, 0.0);
+  s.rearm();
+  s.start(0, 10);
+  float f[2] = {0.5f, -0.5f};
+  s.gate(f, 2);
+  EXPECT_EQ(f[0], 0.5f);
+  EXPECT_EQ(f[1], -0.5f);
+}
+
 }  // namespace
 }  // namespace ismc::link

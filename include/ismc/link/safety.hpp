@@ -11,7 +11,9 @@
 /// controller status error, a refused parameter, a missed sample deadline, a watchdog reset) drops to
 /// `disarmed` from any state and latches the first fault; nothing but an explicit rearm() leaves
 /// `disarmed`, and rearm() never starts the outputs by itself (start() is a second, separate command).
-/// Pure logic with no hardware access: the firmware feeds it the time and the events, the host tests it.
+/// Pure logic with no hardware access: the firmware feeds it the time and the events, the host tests it (and
+/// a PIL host twin runs one of its own, pipeline/sample_pipeline.hpp).
+/// MCU-safe: header-only, no heap, no exceptions.
 
 #include <cstdint>
 
@@ -39,6 +41,8 @@ enum class Fault : std::uint8_t {
 };
 inline constexpr int kFaultCount = 9;
 
+/// The fault's name, the one list of them: the PIL summary's `fault` and `firmware.faults` keys
+/// (docs/pil.md) and the firmware's documentation use these words. "unknown" for a value off the list.
 constexpr const char* to_string(Fault f) noexcept {
   switch (f) {
     case Fault::none: return "none";
@@ -128,9 +132,9 @@ class SafetyMonitor {
   }
 
   /// Zeroes the n duties unless running (what the output stage applies, whatever the controller said).
-  void gate(float* duty, int n) const noexcept {
+  template <typename T> void gate(T* duty, int n) const noexcept {
     if (outputs_enabled()) return;
-    for (int i = 0; i < n; ++i) duty[i] = 0.0f;
+    for (int i = 0; i < n; ++i) duty[i] = T(0);
   }
 
  private:
