@@ -1,31 +1,50 @@
 #pragma once
 /// @file
-/// Joint speed from the measured angles, as the paper's board computed it (Section 5.2): the difference of
-/// two consecutive samples over the sample time,
-///   v_k = (q_k - q_{k-1}) / T,
-/// then an optional first-order low-pass filter, discretised exactly for an input held over the period,
-///   qd_k = a qd_{k-1} + (1 - a) v_k,   a = exp(-2 pi f_c T)   (f_c = 0: no filter, qd_k = v_k).
-/// The first sample after reset() has no predecessor: its speed is 0 and it seeds the filter. This is the
-/// same chain as the simulator's sensor model (sim/sensors.hpp with velocity_from_difference and
-/// lowpass_cutoff_hz), so a PIL run and the host simulation see the same speeds up to rounding.
-/// Cost per sample: N subtractions and multiplications (1/T is precomputed), plus 3N operations with the
-/// filter; no division, no exp (a is computed by configure()).
+/// Joint speed estimate, the one implementation of it (the firmware, a PIL host twin and the simulator's
+/// sensor chain use it through pipeline::Sensing, pipeline/sample_pipeline.hpp). The raw speed v_k is either
+/// - difference: as the paper's board computed it (Section 5.2), the difference of two consecutive samples
+///   of the measured angles over the sample time, v_k = (q_k - q_{k-1}) / T; the first sample after reset()
+///   has no predecessor and gives 0;
+/// - measured: a given speed (a simulator's true speed, a tachometer) passes through.
+/// Then an optional first-order low-pass filter, discretised exactly for an input held over the period,
+///   qd_k = a qd_{k-1} + (1 - a) v_k,   a = exp(-2 pi f_c T)   (f_c = 0: no filter, qd_k = v_k);
+/// the first sample after reset() passes v_0 unfiltered and seeds the filter.
+///
+/// Rounding: in float the difference is (q_k - q_{k-1}) * (1/T) with 1/T computed by configure() (a
+/// soft-float division costs the Cortex-M3 about a hundred instructions per joint); in double it is
+/// (q_k - q_{k-1}) / T, the host simulator's arithmetic. The coefficient a is computed in double and rounded
+/// to S once, so the host and the target (different libm) get the same a.
+/// Cost per sample on the board: N subtractions and multiplications, plus 3N operations with the filter; no
+/// division, no exp.
+///
+/// MCU-safe: header-only, no heap, no exceptions.
 
 #include <cmath>
+#include <cstdint>
 
 #include "ismc/core/types.hpp"
 
 namespace ismc::drive {
 
+/// Where the joint speed comes from.
+enum class SpeedMode : std::uint8_t {
+  measured,    ///< the given speed passes through (optionally low-passed)
+  difference,  ///< (q_k - q_{k-1}) / T of the measured angles, as the paper's board (Section 5.2)
+};
+
 template <typename S, int N> class VelocityEstimator {
  public:
-  /// Sample period T (> 0, s) and cutoff f_c (>= 0, Hz). Returns false (and changes nothing) otherwise.
-  bool configure(S period_s, S cutoff_hz) noexcept {
+  using Vec = VecN<S, N>;
+
+  /// Sample period T (> 0, s), cutoff f_c (>= 0, Hz) and mode. Returns false (and changes nothing) for a
+  /// period or cutoff that is not finite or out of range. Resets the estimator.
+  bool configure(S period_s, S cutoff_hz, SpeedMode mode = SpeedMode::difference) noexcept {
     if (!(period_s > S(0)) || !std::isfinite(period_s) || !(cutoff_hz >= S(0)) || !std::isfinite(cutoff_hz))
       return false;
+    period_ = period_s;
     inv_period_ = S(1) / period_s;
+    mode_ = mode;
     filtered_ = cutoff_hz > S(0);
-    // In double, then rounded: the host and the target (different libm) get the same coefficient.
     a_ = filtered_ ? static_cast<S>(std::exp(-2.0 * 3.14159265358979323846 * static_cast<double>(cutoff_hz) *
                                              static_cast<double>(period_s)))
                    : S(0);
@@ -33,35 +52,65 @@ template <typename S, int N> class VelocityEstimator {
     return true;
   }
 
+  /// Forgets the previous sample (configuration is kept).
   void reset() noexcept {
     primed_ = false;
     qd_.setZero();
   }
 
-  /// One sample: the measured angles in, the speed estimate out (also kept as speed()).
-  const VecN<S, N>& update(const VecN<S, N>& q) noexcept {
-    if (primed_) {
-      const VecN<S, N> v = (q - prev_) * inv_period_;
-      qd_ = filtered_ ? VecN<S, N>(a_ * qd_ + (S(1) - a_) * v) : v;
+  /// One sample in difference mode: the measured angles in, the speed estimate out (also kept as speed()).
+  const Vec& update(const Vec& q) noexcept { return update(q, qd_); }
+
+  /// One sample: the measured angles and, in measured mode, the measured speed (ignored in difference
+  /// mode) in; the estimate out.
+  const Vec& update(const Vec& q, const Vec& qd_measured) noexcept {
+    // if/else rather than ?: so that no temporary vector is copied on the Cortex-M3.
+    if (mode_ == SpeedMode::difference) {
+      if (primed_) {
+        const Vec v = difference(q);
+        if (filtered_)
+          qd_ = a_ * qd_ + (S(1) - a_) * v;  // coefficient-wise: each qd_(i) is read before it is written
+        else
+          qd_ = v;
+      } else {
+        qd_.setZero();
+      }
+    } else if (filtered_ && primed_) {
+      qd_ = a_ * qd_ + (S(1) - a_) * qd_measured;
     } else {
-      qd_.setZero();
-      primed_ = true;
+      qd_ = qd_measured;
     }
     prev_ = q;
+    primed_ = true;
     return qd_;
   }
 
-  const VecN<S, N>& speed() const noexcept { return qd_; }
+  const Vec& speed() const noexcept { return qd_; }
   /// The filter coefficient a (0 without a filter).
   S coefficient() const noexcept { return a_; }
+  S period() const noexcept { return period_; }
+  SpeedMode mode() const noexcept { return mode_; }
+  /// Whether a sample has been seen since reset() (the next difference has a predecessor).
+  bool primed() const noexcept { return primed_; }
 
  private:
+  static constexpr bool kReciprocalPeriod = sizeof(S) <= 4;
+
+  Vec difference(const Vec& q) const noexcept {
+    if constexpr (kReciprocalPeriod)
+      return (q - prev_) * inv_period_;
+    else
+      return (q - prev_) / period_;
+  }
+
+  S period_ = S(1e-3);
   S inv_period_ = S(1000);
   S a_ = S(0);
+  SpeedMode mode_ = SpeedMode::difference;
   bool filtered_ = false;
   bool primed_ = false;
-  VecN<S, N> prev_ = VecN<S, N>::Zero();
-  VecN<S, N> qd_ = VecN<S, N>::Zero();
+  Vec prev_ = Vec::Zero();
+  Vec qd_ = Vec::Zero();
 };
 
 }  // namespace ismc::drive
