@@ -31,15 +31,11 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 set(CMAKE_C_FLAGS_MINSIZEREL "-Os -DNDEBUG")
 set(CMAKE_C_FLAGS_RELEASE "-O2 -DNDEBUG")
 
-# The controller the images run (firmware/app/config.hpp): ismc (the default), pd_gravity, computed_torque,
-# smc, boundary_layer_smc. The host's tests of the firmware (tests/firmware) expect ismc.
-set(ISMC_FW_CONTROLLER ismc CACHE STRING "controller of the images")
-set(ISMC_FW_CONTROLLERS ismc pd_gravity computed_torque smc boundary_layer_smc)
-set_property(CACHE ISMC_FW_CONTROLLER PROPERTY STRINGS ${ISMC_FW_CONTROLLERS})
-list(FIND ISMC_FW_CONTROLLERS "${ISMC_FW_CONTROLLER}" ISMC_FW_CONTROLLER_ID)
-if(ISMC_FW_CONTROLLER_ID LESS 0)
-  message(FATAL_ERROR "ISMC_FW_CONTROLLER must be one of ${ISMC_FW_CONTROLLERS}")
-endif()
+# The law the images run: a scenario keyword or stable name of the controller registry
+# (include/ismc/control/registry.hpp), passed to firmware/app/config.hpp as a string, which resolves it at
+# compile time and names the valid choices when it is none of them. The host's tests of the firmware
+# (tests/firmware) expect ismc.
+set(ISMC_FW_CONTROLLER ismc CACHE STRING "law of the images (a keyword or stable name of control/registry.hpp)")
 
 # Budgets checked at link time (board linker scripts), on top of the chip's own 512 KB / 32 KB.
 set(ISMC_FLASH_BUDGET 131072 CACHE STRING "largest flash image (bytes)")
@@ -55,7 +51,7 @@ add_library(ismc_fw_options INTERFACE)
 target_include_directories(ismc_fw_options INTERFACE ${ISMC_ROOT}/include ${ISMC_FW})
 target_include_directories(ismc_fw_options SYSTEM INTERFACE ${ISMC_EIGEN_DIR})
 target_compile_definitions(ismc_fw_options INTERFACE EIGEN_NO_MALLOC EIGEN_NO_IO EIGEN_DONT_VECTORIZE
-                                                    ISMC_FW_CONTROLLER_ID=${ISMC_FW_CONTROLLER_ID})
+                                                    ISMC_FW_CONTROLLER="${ISMC_FW_CONTROLLER}")
 target_compile_options(ismc_fw_options INTERFACE -g -Wall -Wextra -Wpedantic -Wdouble-promotion -fno-common)
 
 # The board-independent part, compiled once for both images.

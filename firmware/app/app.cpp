@@ -2,8 +2,13 @@
 
 namespace ismc::firmware {
 
+const Model<float, 6>& model() noexcept {
+  static const Model<float, 6> m(model_params());
+  return m;
+}
+
 App& app() noexcept {
-  static App a(iust6r_params(), default_params(), default_calibration(iust6r_params()));
+  static App a(model(), default_params(), default_calibration(model()));
   return a;
 }
 

@@ -1,13 +1,13 @@
 #pragma once
 /// @file
 /// The firmware application, independent of the board: the link (frames, sequence numbers, commands), the
-/// safety state machine, and the per-sample processing (Section 5.2 and eq. (4.1)):
-///   ADC counts -> angles (drive/adc.hpp) -> speed by difference and low-pass (drive/velocity.hpp)
-///   -> controller update (any JointController; ISMC by default, eq. (3.3)-(3.4))
-///   -> duty = u / u_s + qd / w_nl clipped to [-1, 1] (drive/motor_duty.hpp) -> safety gate -> PWM.
+/// safety state machine, and the per-sample processing, which is pipeline::SamplePipeline
+/// (pipeline/sample_pipeline.hpp: counts -> angles -> speed -> controller -> duty of eq. (4.1) -> fault rules
+/// and safety gate); step() adds the board around it (cost counters, PWM, the fault report).
 /// Samples come from the control tick and the ADC (hardware mode) or one per pil_sample frame (PIL mode);
 /// both go through step(). Every command, its checks and its answer are listed in docs/firmware-protocol.md.
-/// Nothing here allocates or throws; the object is built once at start-up.
+/// Nothing here allocates or throws; the object is built once at start-up, on a Model it shares with its
+/// controller (one Model in RAM).
 
 #include <cmath>
 #include <cstdint>
@@ -18,10 +18,10 @@
 #include "ismc/control/controller.hpp"
 #include "ismc/drive/adc.hpp"
 #include "ismc/drive/motor_duty.hpp"
-#include "ismc/drive/velocity.hpp"
 #include "ismc/link/frame.hpp"
 #include "ismc/link/messages.hpp"
 #include "ismc/link/safety.hpp"
+#include "ismc/pipeline/sample_pipeline.hpp"
 #include "ismc/trajectory/quintic.hpp"
 
 namespace ismc::firmware {
@@ -40,18 +40,18 @@ template <JointController C> class Firmware {
     std::uint32_t total() const noexcept { return sensor + control + output; }
   };
 
+  using Pipeline = pipeline::SamplePipeline<C>;
   /// The reference of one sample.
-  struct Reference {
-    Vec q = Vec::Zero(), qd = Vec::Zero(), qdd = Vec::Zero();
-  };
+  using Reference = typename Pipeline::Reference;
 
-  /// The robot model is built in place from its parameters (a Model temporary would need about 2 KB of
-  /// stack at start-up); the controller keeps its own copy as its nominal model.
-  Firmware(const ModelParams<S, N>& model, const typename C::Params& params, const drive::AdcCalibration<S, N>& cal)
-      : model_(model), ctrl_(model_, params), motor_(drive::MotorLine<S, N>::from_model(model_)), cal_(cal) {
-    ctrl_.set_torque_split(false);  // the firmware does not log the split; saves an inertia pass per sample
-    vel_.configure(period_, S(0));
+  /// The firmware and its controller refer to `model` (one Model in RAM); it must outlive the Firmware.
+  Firmware(const Model<S, N>& model, const typename C::Params& params, const drive::AdcCalibration<S, N>& cal)
+      : pipe_(model, params, cal) {
+    pipe_.controller().set_torque_split(false);  // the firmware does not log the split; saves an inertia pass per sample
+    pipe_.configure(period_, pipeline::SpeedMode::difference, S(0));
+    drive_pwm_ = pwm_follows_samples(mode_);
   }
+  Firmware(Model<S, N>&&, const typename C::Params&, const drive::AdcCalibration<S, N>&) = delete;
 
   /// After hal::init(): a watchdog reset is latched as a fault, the watchdog starts.
   void boot() noexcept {
@@ -89,9 +89,10 @@ template <JointController C> class Firmware {
         !(s.velocity_cutoff_hz >= 0.0f) || s.velocity_cutoff_hz > 0.5f * float(s.rate_hz))
       return link::Result::invalid_value;
     period_ = S(1) / S(s.rate_hz);
-    vel_.configure(period_, S(s.velocity_cutoff_hz));
-    ctrl_.reset();
+    pipe_.configure(period_, pipeline::SpeedMode::difference, S(s.velocity_cutoff_hz));
+    pipe_.reset();
     mode_ = s.mode;
+    drive_pwm_ = pwm_follows_samples(mode_);
     telemetry_every_ = s.telemetry_every;
     sample_ = 0;
     traj_active_ = false;
@@ -105,62 +106,39 @@ template <JointController C> class Firmware {
   }
 
   /// One control sample: counts and reference in; duties (gated by the safety state) applied and kept in
-  /// duty(). Runs the controller only while running; otherwise the duties are zero and only the speed
-  /// estimate is updated. Returns the sample's controller status.
+  /// duty(). The pipeline runs the controller only while running; otherwise the duties are zero and only the
+  /// speed estimate is updated. A fault of the sample is reported (on_trip). Returns the controller status.
   Status step(const std::uint16_t* counts, const Reference& ref) noexcept {
+    std::uint32_t t[2];  // ends of the sensor and control phases
     const std::uint32_t t0 = hal::cost_now();
-    const int bad = cal_.to_angles(counts, in_.q);
-    if (bad < 0) in_.qd = vel_.update(in_.q);
-    const std::uint32_t t1 = hal::cost_now();
-    Status st = Status::ok;
-    const bool run = safety_.outputs_enabled() && bad < 0;
-    if (run) {
-      in_.q_des = ref.q;
-      in_.qd_des = ref.qd;
-      in_.qdd_des = ref.qdd;
-      in_.dt = period_;
-      st = ctrl_.update(in_, out_);
-    } else {
-      out_.set_zero();
-    }
-    const std::uint32_t t2 = hal::cost_now();
-    const drive::DutyResult dr = drive::torque_to_duty(motor_, out_.tau, in_.qd, duty_);
-    const link::Fault f = link::sample_fault(bad < 0, st, dr.ok());
-    if (f != link::Fault::none && safety_.state() != link::SafetyState::disarmed) {
-      fault_joint_ = static_cast<std::int8_t>(f == link::Fault::adc_range ? bad : dr.non_finite_joint);
-      fault_count_ = bad >= 0 ? counts[bad] : 0;
-      fault_status_ = st;
-      safety_.trip(f);
-      on_trip(f);
-    }
-    float d[N];
-    for (int i = 0; i < N; ++i) d[i] = duty_(i);
-    safety_.gate(d, N);
-    for (int i = 0; i < N; ++i) duty_(i) = d[i];
-    // A real board's motors follow only hardware-mode samples; PIL duties go back over the link.
-    if (mode_ == link::RunMode::pil && hal::info().physical_outputs)
-      hal::pwm_off();
+    const pipeline::Outcome o = pipe_.step(counts, ref, safety_, [&t](pipeline::Phase p) noexcept {
+      if (p != pipeline::Phase::gated) t[static_cast<int>(p)] = hal::cost_now();
+    });
+    if (o.tripped()) report_sample_fault(o, counts);
+    if (drive_pwm_)
+      hal::pwm_write(pipe_.duty().data());
     else
-      hal::pwm_write(d);
+      hal::pwm_off();
     const std::uint32_t t3 = hal::cost_now();
-    cost_ = StepCost{scale(t1 - t0), scale(t2 - t1), scale(t3 - t2)};
-    if (run) account(cost_.total());
-    last_status_ = st;
-    return st;
+    cost_ = StepCost{scale(t[0] - t0), scale(t[1] - t[0]), scale(t3 - t[1])};
+    if (o.ran) account(cost_.total());
+    last_status_ = o.status;
+    return o.status;
   }
 
   // --- read access (telemetry, self-test) ---
-  const Model<S, N>& model() const noexcept { return model_; }
-  const C& controller() const noexcept { return ctrl_; }
-  C& controller() noexcept { return ctrl_; }
+  const Model<S, N>& model() const noexcept { return pipe_.model(); }
+  const C& controller() const noexcept { return pipe_.controller(); }
+  C& controller() noexcept { return pipe_.controller(); }
+  const Pipeline& sample_pipeline() const noexcept { return pipe_; }
   const link::SafetyMonitor& safety() const noexcept { return safety_; }
   link::SafetyMonitor& safety() noexcept { return safety_; }
-  const ControlInput<S, N>& input() const noexcept { return in_; }
-  const ControlOutput<S, N>& output() const noexcept { return out_; }
-  const Vec& duty() const noexcept { return duty_; }
+  const ControlInput<S, N>& input() const noexcept { return pipe_.input(); }
+  const ControlOutput<S, N>& output() const noexcept { return pipe_.output(); }
+  const Vec& duty() const noexcept { return pipe_.duty(); }
   const StepCost& cost() const noexcept { return cost_; }
-  const drive::AdcCalibration<S, N>& calibration() const noexcept { return cal_; }
-  const drive::MotorLine<S, N>& motor() const noexcept { return motor_; }
+  const drive::AdcCalibration<S, N>& calibration() const noexcept { return pipe_.sensing().calibration(); }
+  const drive::MotorLine<S, N>& motor() const noexcept { return pipe_.motor(); }
   std::uint32_t samples() const noexcept { return samples_; }
   std::uint32_t cost_max() const noexcept { return cost_max_; }
   std::uint64_t cost_sum() const noexcept { return cost_sum_; }
@@ -175,6 +153,12 @@ template <JointController C> class Firmware {
   static constexpr std::uint32_t kWatchdogTimeoutMs = 250;
 
  private:
+  /// A real board's motors follow only hardware-mode samples; PIL duties go back over the link (decided once
+  /// per run, not per sample).
+  static bool pwm_follows_samples(link::RunMode m) noexcept {
+    return !(m == link::RunMode::pil && hal::info().physical_outputs);
+  }
+
   // --- time ---
   void update_clock() noexcept {
     const std::uint32_t us = hal::micros();
@@ -244,6 +228,15 @@ template <JointController C> class Firmware {
     on_trip(link::Fault::parameter_refused);
   }
 
+  /// The fault a sample tripped (the pipeline has tripped the monitor): its joint, count and status go out
+  /// with the fault report.
+  void report_sample_fault(const pipeline::Outcome& o, const std::uint16_t* counts) noexcept {
+    fault_joint_ = static_cast<std::int8_t>(o.fault == link::Fault::adc_range ? o.bad_joint : o.duty.non_finite_joint);
+    fault_count_ = o.bad_joint >= 0 ? counts[o.bad_joint] : 0;
+    fault_status_ = o.status;
+    on_trip(o.fault);
+  }
+
   void on_trip(link::Fault f) noexcept {
     hal::pwm_off();
     hal::tick_stop();
@@ -273,101 +266,24 @@ template <JointController C> class Firmware {
     return true;
   }
 
+  /// One accepted frame: decoded by its type and handed to that message's handler (on_*); a frame that does
+  /// not decode is counted and answered bad_length, an unknown type unknown_type.
   void handle(const link::FrameView& f) noexcept {
     if (!seq_.accept(f.seq)) return;  // repeated or out of order: counted, never acted upon
     safety_.link_alive(now_ms_);
     using link::MsgType;
     switch (static_cast<MsgType>(f.type)) {
-      case MsgType::hello: {
-        link::Hello m;
-        if (decode(f, m)) send_hello();
-        return;
-      }
-      case MsgType::heartbeat: {
-        link::Heartbeat m;
-        decode(f, m);
-        return;
-      }
-      case MsgType::get_counters: {
-        link::GetCounters m;
-        if (decode(f, m)) send_counters();
-        return;
-      }
-      case MsgType::stop: {
-        link::Stop m;
-        if (!decode(f, m)) return;
-        safety_.stop();
-        on_trip(link::Fault::stop_command);
-        ack(f, link::Result::ok);
-        return;
-      }
-      case MsgType::rearm: {
-        link::Rearm m;
-        if (!decode(f, m)) return;
-        ack(f, safety_.rearm() ? link::Result::ok : link::Result::wrong_state);
-        return;
-      }
-      case MsgType::start: {
-        link::Start m;
-        if (!decode(f, m)) return;
-        const link::Result r = start(m);
-        if (r == link::Result::invalid_value)
-          refuse(f, -1, Status::invalid_parameter);
-        else
-          ack(f, r);
-        return;
-      }
-      case MsgType::set_param: {
-        link::SetParam m;
-        if (decode(f, m)) set_param(f, m);
-        return;
-      }
-      case MsgType::set_reference: {
-        link::SetReference m;
-        if (!decode(f, m)) return;
-        if (!finite(m.q, N) || !finite(m.qd, N) || !finite(m.qdd, N)) return refuse(f, -1, Status::non_finite_input);
-        for (int i = 0; i < N; ++i) {
-          ref_.q(i) = m.q[i];
-          ref_.qd(i) = m.qd[i];
-          ref_.qdd(i) = m.qdd[i];
-        }
-        traj_active_ = false;
-        return;
-      }
-      case MsgType::set_trajectory: {
-        link::SetTrajectory m;
-        if (!decode(f, m)) return;
-        if (!finite(m.q_goal, N) || !std::isfinite(m.duration_s) || !(m.duration_s > 0.0f))
-          return refuse(f, -1, Status::invalid_parameter);
-        traj_start_ = ref_.q;
-        for (int i = 0; i < N; ++i) traj_goal_(i) = m.q_goal[i];
-        traj_T_ = m.duration_s;
-        traj_t_ = S(0);
-        traj_active_ = true;
-        ack(f, link::Result::ok);
-        return;
-      }
-      case MsgType::set_calibration: {
-        link::SetCalibration m;
-        if (!decode(f, m)) return;
-        if (safety_.state() == link::SafetyState::running) return ack(f, link::Result::wrong_state);
-        drive::JointCalibration<S> c;
-        c.offset_rad = m.offset_rad;
-        c.gain_rad_per_count = m.gain_rad_per_count;
-        c.count_min = m.count_min;
-        c.count_max = m.count_max;
-        if (m.joint >= N) return refuse(f, m.joint, Status::invalid_parameter);
-        if (const Status st = c.check(); st != Status::ok) return refuse(f, m.joint, st);
-        cal_.joint[m.joint] = c;
-        ack(f, link::Result::ok);
-        return;
-      }
-      case MsgType::pil_sample: {
-        link::PilSample m;
-        if (!decode(f, m)) return;
-        pil_sample(f, m);
-        return;
-      }
+      case MsgType::hello: return dispatch<link::Hello, &Firmware::on_hello>(f);
+      case MsgType::heartbeat: return dispatch<link::Heartbeat, &Firmware::on_heartbeat>(f);
+      case MsgType::get_counters: return dispatch<link::GetCounters, &Firmware::on_get_counters>(f);
+      case MsgType::stop: return dispatch<link::Stop, &Firmware::on_stop>(f);
+      case MsgType::rearm: return dispatch<link::Rearm, &Firmware::on_rearm>(f);
+      case MsgType::start: return dispatch<link::Start, &Firmware::on_start>(f);
+      case MsgType::set_param: return dispatch<link::SetParam, &Firmware::set_param>(f);
+      case MsgType::set_reference: return dispatch<link::SetReference, &Firmware::on_set_reference>(f);
+      case MsgType::set_trajectory: return dispatch<link::SetTrajectory, &Firmware::on_set_trajectory>(f);
+      case MsgType::set_calibration: return dispatch<link::SetCalibration, &Firmware::on_set_calibration>(f);
+      case MsgType::pil_sample: return dispatch<link::PilSample, &Firmware::pil_sample>(f);
       default:
         ++malformed_;
         ack(f, link::Result::unknown_type);
@@ -375,17 +291,79 @@ template <JointController C> class Firmware {
     }
   }
 
+  template <typename M, void (Firmware::*Handler)(const link::FrameView&, const M&) noexcept>
+  void dispatch(const link::FrameView& f) noexcept {
+    M m;
+    if (decode(f, m)) (this->*Handler)(f, m);
+  }
+
+  void on_hello(const link::FrameView&, const link::Hello&) noexcept { send_hello(); }
+  void on_heartbeat(const link::FrameView&, const link::Heartbeat&) noexcept {}  // the link is alive: enough
+  void on_get_counters(const link::FrameView&, const link::GetCounters&) noexcept { send_counters(); }
+
+  void on_stop(const link::FrameView& f, const link::Stop&) noexcept {
+    safety_.stop();
+    on_trip(link::Fault::stop_command);
+    ack(f, link::Result::ok);
+  }
+
+  void on_rearm(const link::FrameView& f, const link::Rearm&) noexcept {
+    ack(f, safety_.rearm() ? link::Result::ok : link::Result::wrong_state);
+  }
+
+  void on_start(const link::FrameView& f, const link::Start& m) noexcept {
+    const link::Result r = start(m);
+    if (r == link::Result::invalid_value)
+      refuse(f, -1, Status::invalid_parameter);
+    else
+      ack(f, r);
+  }
+
+  void on_set_reference(const link::FrameView& f, const link::SetReference& m) noexcept {
+    if (!finite(m.q, N) || !finite(m.qd, N) || !finite(m.qdd, N)) return refuse(f, -1, Status::non_finite_input);
+    for (int i = 0; i < N; ++i) {
+      ref_.q(i) = m.q[i];
+      ref_.qd(i) = m.qd[i];
+      ref_.qdd(i) = m.qdd[i];
+    }
+    traj_active_ = false;
+  }
+
+  void on_set_trajectory(const link::FrameView& f, const link::SetTrajectory& m) noexcept {
+    if (!finite(m.q_goal, N) || !std::isfinite(m.duration_s) || !(m.duration_s > 0.0f))
+      return refuse(f, -1, Status::invalid_parameter);
+    traj_start_ = ref_.q;
+    for (int i = 0; i < N; ++i) traj_goal_(i) = m.q_goal[i];
+    traj_T_ = m.duration_s;
+    traj_t_ = S(0);
+    traj_active_ = true;
+    ack(f, link::Result::ok);
+  }
+
+  void on_set_calibration(const link::FrameView& f, const link::SetCalibration& m) noexcept {
+    if (safety_.state() == link::SafetyState::running) return ack(f, link::Result::wrong_state);
+    drive::JointCalibration<S> c;
+    c.offset_rad = m.offset_rad;
+    c.gain_rad_per_count = m.gain_rad_per_count;
+    c.count_min = m.count_min;
+    c.count_max = m.count_max;
+    if (m.joint >= N) return refuse(f, m.joint, Status::invalid_parameter);
+    if (const Status st = c.check(); st != Status::ok) return refuse(f, m.joint, st);
+    pipe_.sensing().set_joint_calibration(m.joint, c);
+    ack(f, link::Result::ok);
+  }
+
   void set_param(const link::FrameView& f, const link::SetParam& m) noexcept {
     using P = typename C::Params;
     const std::string_view name = m.name_view();
     if (find_param<P>(name) == nullptr) return ack(f, link::Result::unknown_name);
-    P p = ctrl_.params();
+    P p = pipe_.controller().params();
     for (int i = 0; i < N; ++i) {
       if ((m.joint_mask & (1u << i)) == 0) continue;
       const ParamCheck c = ismc::set_param(p, name, i, static_cast<double>(m.value[i]));
       if (!c.ok()) return refuse(f, i, c.status);
     }
-    if (const Status st = ctrl_.set_params(p); st != Status::ok) return refuse(f, -1, st);
+    if (const Status st = pipe_.controller().set_params(p); st != Status::ok) return refuse(f, -1, st);
     ack(f, link::Result::ok);
   }
 
@@ -405,10 +383,10 @@ template <JointController C> class Firmware {
       r.status = static_cast<std::uint8_t>(step(counts, ref));
       ++sample_;
       for (int i = 0; i < N; ++i) {
-        r.duty[i] = duty_(i);
-        r.tau[i] = out_.tau(i);
-        r.qd[i] = in_.qd(i);
-        r.s[i] = out_.s(i);
+        r.duty[i] = pipe_.duty()(i);
+        r.tau[i] = pipe_.output().tau(i);
+        r.qd[i] = pipe_.input().qd(i);
+        r.s[i] = pipe_.output().s(i);
       }
       r.cost_sensor = cost_.sensor;
       r.cost_control = cost_.control;
@@ -461,13 +439,15 @@ template <JointController C> class Firmware {
     t.sample = sample_;
     t.state = static_cast<std::uint8_t>(safety_.state());
     t.fault = static_cast<std::uint8_t>(safety_.fault());
+    const ControlInput<S, N>& in = pipe_.input();
+    const ControlOutput<S, N>& out = pipe_.output();
     for (int i = 0; i < N; ++i) {
-      t.q[i] = in_.q(i);
-      t.qd[i] = in_.qd(i);
-      t.q_des[i] = in_.q_des(i);
-      t.tau[i] = out_.tau(i);
-      t.duty[i] = duty_(i);
-      t.s[i] = out_.s(i);
+      t.q[i] = in.q(i);
+      t.qd[i] = in.qd(i);
+      t.q_des[i] = in.q_des(i);
+      t.tau[i] = out.tau(i);
+      t.duty[i] = pipe_.duty()(i);
+      t.s[i] = out.s(i);
     }
     t.cost = cost_.total();
     send(t);
@@ -479,23 +459,17 @@ template <JointController C> class Firmware {
     if (c > cost_max_) cost_max_ = c;
   }
 
-  Model<S, N> model_;
-  C ctrl_;
-  drive::MotorLine<S, N> motor_;
-  drive::AdcCalibration<S, N> cal_;
-  drive::VelocityEstimator<S, N> vel_;
+  Pipeline pipe_;
   link::SafetyMonitor safety_;
   link::FrameDecoder decoder_;
   link::SequenceFilter seq_;
-  ControlInput<S, N> in_;
-  ControlOutput<S, N> out_;
-  Vec duty_ = Vec::Zero();
   Reference ref_;
   Vec traj_start_ = Vec::Zero(), traj_goal_ = Vec::Zero();
   S traj_T_ = S(1), traj_t_ = S(0);
   bool traj_active_ = false;
   S period_ = S(1e-3);
   link::RunMode mode_ = link::RunMode::pil;
+  bool drive_pwm_ = true;  ///< step() writes the duties to the PWM (else keeps it off), pwm_follows_samples()
   std::uint16_t telemetry_every_ = 0;
   std::uint16_t tx_seq_ = 0;
   std::uint32_t sample_ = 0, samples_ = 0;

@@ -70,66 +70,72 @@ template <typename P> void law_exp_tanh_args(const P& p, float s0, float& xe, fl
   }
 }
 
-}  // namespace
+// The self-test's pose: fixed, inside every joint's range, moving by a few ADC counts per sample, and a
+// reference near it.
+constexpr float kQ0[6] = {0.30f, -0.50f, 0.80f, 0.20f, -0.40f, 0.60f};
+constexpr int kDcount[6] = {1, -1, 2, 0, 1, -1};
 
-int run_selftest() noexcept {
-  App& a = app();
-  Text t;
-  const hal::BoardInfo& b = hal::info();
-  t.str("selftest board ").str(b.name).str(" controller ").str(Controller::kName).str(" unit ")
-      .str(b.cost_is_instructions ? "instructions" : "cycles");
-  line(t);
-
-  // A fixed pose inside every joint's range, moving by a few ADC counts per sample, and a reference near it.
-  const float q0[6] = {0.30f, -0.50f, 0.80f, 0.20f, -0.40f, 0.60f};
-  const int dcount[6] = {1, -1, 2, 0, 1, -1};
+App::Reference selftest_reference() noexcept {
   App::Reference ref;
   ref.q << 0.32f, -0.51f, 0.815f, 0.18f, -0.39f, 0.605f;
   ref.qd << 0.2f, -0.1f, 0.15f, 0.0f, 0.1f, -0.2f;
   ref.qdd << 1.0f, -0.5f, 0.3f, 0.0f, 0.2f, -0.1f;
-  std::uint16_t base[6];
-  for (int i = 0; i < 6; ++i) base[i] = drive::angle_to_count(a.calibration().joint[i], q0[i], b.adc_full_scale);
+  return ref;
+}
 
+/// Rearm and start a PIL-mode run at 1 kHz (no link: the timeout is long).
+bool start_run(App& a) noexcept {
   a.safety().rearm();
   link::Start s;
   s.mode = link::RunMode::pil;
   s.rate_hz = 1000;
   s.link_timeout_ms = 60000;
-  if (a.start(s) != link::Result::ok) {
-    t.str("FAIL start refused");
-    line(t);
-    return board::kExitCheckFailed;
-  }
+  return a.start(s) == link::Result::ok;
+}
 
-  board::stack_repaint();
+/// What the kSteps samples measured; counts and prev are the last sample's counts and the one before.
+struct StepRun {
   Stat sensor, control, output, total;
   bool ok = true;
   std::uint16_t counts[6] = {}, prev[6] = {};
+  std::size_t stack_used = 0;
+};
+
+/// kSteps samples of the real sample path, each reported on a "step" line; checks the duties the simulated
+/// PWM holds (finite, inside [-1, 1], those of the application) and the status.
+StepRun run_steps(App& a, Text& t, const App::Reference& ref, const std::uint16_t (&base)[6]) noexcept {
+  StepRun r;
+  board::stack_repaint();
   for (int k = 0; k < kSteps; ++k) {
     for (int i = 0; i < 6; ++i) {
-      prev[i] = counts[i];
-      counts[i] = static_cast<std::uint16_t>(base[i] + k * dcount[i]);
+      r.prev[i] = r.counts[i];
+      r.counts[i] = static_cast<std::uint16_t>(base[i] + k * kDcount[i]);
     }
-    const Status st = a.step(counts, ref);
+    const Status st = a.step(r.counts, ref);
     const App::StepCost& c = a.cost();
-    sensor.add(c.sensor);
-    control.add(c.control);
-    output.add(c.output);
-    total.add(c.total());
+    r.sensor.add(c.sensor);
+    r.control.add(c.control);
+    r.output.add(c.output);
+    r.total.add(c.total());
     float duty[6];
     hal::pwm_read(duty);
-    for (int i = 0; i < 6; ++i) ok = ok && std::isfinite(duty[i]) && std::fabs(duty[i]) <= 1.0f && duty[i] == a.duty()(i);
-    ok = ok && st == Status::ok && a.safety().outputs_enabled();
+    for (int i = 0; i < 6; ++i)
+      r.ok = r.ok && std::isfinite(duty[i]) && std::fabs(duty[i]) <= 1.0f && duty[i] == a.duty()(i);
+    r.ok = r.ok && st == Status::ok && a.safety().outputs_enabled();
     t.str("step ").u(static_cast<std::uint32_t>(k)).str(" sensor ").u(c.sensor).str(" control ").u(c.control)
         .str(" output ").u(c.output).str(" total ").u(c.total()).str(" status ").u(static_cast<std::uint32_t>(st));
     line(t);
   }
-  const std::size_t stack_steps = board::stack_high_water();
+  r.stack_used = board::stack_high_water();
+  return r;
+}
 
-  // Breakdown of the control phase at the last sample's state: the joint rotations, a whole Newton-Euler
-  // pass, the correction w(s) of ISMC, measured one at a time on the same numbers. For the other
-  // controllers (a build-time choice, config.hpp) the pass is the one their law runs (g(q) for PD + g,
-  // rnea at the reference acceleration for the others) and there is no w(s).
+/// Breakdown of the control phase at the last sample's state: the joint rotations, a whole Newton-Euler
+/// pass, the correction w(s) of ISMC, measured one at a time on the same numbers. For the other controllers
+/// (a build-time choice, config.hpp) the pass is the one their law runs (g(q) for PD + g, rnea at the
+/// reference acceleration for the others) and there is no w(s). Returns false if the separate ISMC pass
+/// disagrees with the sample's torque.
+bool report_breakdown(const App& a, Text& t, const StepRun& r) noexcept {
   constexpr bool kIsmc = kIsIsmc<Controller::Params>;
   const ControlInput<float, 6>& in = a.input();
   const ControlOutput<float, 6>& out = a.output();
@@ -140,7 +146,7 @@ int run_selftest() noexcept {
   std::uint32_t t1 = hal::cost_now();
   const VecN<float, 6> acc = law_acc(p, in, out.s);
   std::uint32_t t2 = hal::cost_now();
-  if constexpr (std::is_same_v<Controller, PdGravity<float, 6>>)
+  if constexpr (kControllerType == ControllerType::pd)
     gravity(model, g_data, in.q);
   else
     rnea(model, g_data, in.q, in.qd, acc);
@@ -148,57 +154,62 @@ int run_selftest() noexcept {
   const VecN<float, 6> w = law_w(p, out.s);
   std::uint32_t t4 = hal::cost_now();
   const std::uint32_t rot = App::scale(t1 - t0), dyn = App::scale(t3 - t2), law_w = kIsmc ? App::scale(t4 - t3) : 0u;
-  const std::uint32_t ctl = control.max;
+  const std::uint32_t ctl = r.control.max;
   const std::uint32_t rest = ctl > dyn + law_w ? ctl - dyn - law_w : 0;
+  bool ok = true;
   if (kIsmc) {
     const float tau_check = (g_data.tau - out.tau).cwiseAbs().maxCoeff();
-    ok = ok && tau_check <= 1e-3f * (1.0f + out.tau.cwiseAbs().maxCoeff()) && math::all_finite(w);
+    ok = tau_check <= 1e-3f * (1.0f + out.tau.cwiseAbs().maxCoeff()) && math::all_finite(w);
   }
+  t.str("summary steps ").u(kSteps).str(" total_max ").u(r.total.max).str(" total_mean ").u(r.total.mean(kSteps))
+      .str(" sensor_max ").u(r.sensor.max).str(" control_max ").u(r.control.max).str(" output_max ").u(r.output.max);
+  line(t);
+  t.str("breakdown sensor ").u(r.sensor.max).str(" dynamics ").u(dyn).str(" rotations ").u(rot).str(" law_w ").u(law_w)
+      .str(" law_rest ").u(rest).str(" output ").u(r.output.max);
+  line(t);
+  return ok;
+}
 
-  t.str("summary steps ").u(kSteps).str(" total_max ").u(total.max).str(" total_mean ").u(total.mean(kSteps))
-      .str(" sensor_max ").u(sensor.max).str(" control_max ").u(control.max).str(" output_max ").u(output.max);
+/// The float elementary functions (core/fast_math.hpp) on the chip: the cost of one call at the arguments of
+/// the last sample (joint 1's angle; for ISMC exp(-beta/|s|) and tanh(|s|/eps) of joint 1, otherwise -7.7
+/// and 2.6; minus the cost of an empty measurement), and the result bits at a few arguments, which the host
+/// test compares bit for bit with the host's own evaluation.
+void report_elementary(const App& a, Text& t) noexcept {
+  const ControlInput<float, 6>& in = a.input();
+  float xe = 0.0f, xt = 0.0f;
+  law_exp_tanh_args(a.controller().params(), a.output().s(0), xe, xt);
+  volatile float vq = in.q(0), ve = xe, vt = xt;
+  float sink = 0.0f;
+  const std::uint32_t e0 = hal::cost_now(), e1 = hal::cost_now();
+  const math::SinCos<float> sc = math::sincos(vq);
+  const std::uint32_t c1 = hal::cost_now();
+  sink += math::exp(ve);
+  const std::uint32_t c2 = hal::cost_now();
+  sink += math::tanh(vt);
+  const std::uint32_t c3 = hal::cost_now();
+  const std::uint32_t empty = e1 - e0;
+  t.str("elementary sincos ").u(App::scale(c1 - e1 - empty)).str(" exp ").u(App::scale(c2 - c1 - empty))
+      .str(" tanh ").u(App::scale(c3 - c2 - empty)).str(" sink ").f(sink + sc.sin + sc.cos);
   line(t);
-  t.str("breakdown sensor ").u(sensor.max).str(" dynamics ").u(dyn).str(" rotations ").u(rot).str(" law_w ").u(law_w)
-      .str(" law_rest ").u(rest).str(" output ").u(output.max);
-  line(t);
-  // The float elementary functions (core/fast_math.hpp) on the chip: the cost of one call at the
-  // arguments of the last sample (joint 1's angle; for ISMC exp(-beta/|s|) and tanh(|s|/eps) of joint 1,
-  // otherwise -7.7 and 2.6; minus the cost of an empty measurement), and the result bits at a few
-  // arguments, which the host test compares bit for bit with the host's own evaluation.
-  {
-    float xe = 0.0f, xt = 0.0f;
-    law_exp_tanh_args(p, out.s(0), xe, xt);
-    volatile float vq = in.q(0), ve = xe, vt = xt;
-    float sink = 0.0f;
-    const std::uint32_t e0 = hal::cost_now(), e1 = hal::cost_now();
-    const math::SinCos<float> sc = math::sincos(vq);
-    const std::uint32_t c1 = hal::cost_now();
-    sink += math::exp(ve);
-    const std::uint32_t c2 = hal::cost_now();
-    sink += math::tanh(vt);
-    const std::uint32_t c3 = hal::cost_now();
-    const std::uint32_t empty = e1 - e0;
-    t.str("elementary sincos ").u(App::scale(c1 - e1 - empty)).str(" exp ").u(App::scale(c2 - c1 - empty))
-        .str(" tanh ").u(App::scale(c3 - c2 - empty)).str(" sink ").f(sink + sc.sin + sc.cos);
+  const float xs[] = {in.q(0), in.q(1), in.q(2), in.q(3), in.q(4), in.q(5), -7.7f, 2.6f, 0.1f, 1234.5f, -40.0f};
+  std::uint32_t k = 0;
+  for (float x : xs) {
+    const math::SinCos<float> r = math::sincos(x);
+    t.str("fastmath").u(k++).str(" ").f(x).str(" ").f(r.sin).str(" ").f(r.cos).str(" ").f(math::exp(x))
+        .str(" ").f(math::tanh(x));
     line(t);
-    const float xs[] = {in.q(0), in.q(1), in.q(2), in.q(3), in.q(4), in.q(5), -7.7f, 2.6f, 0.1f, 1234.5f, -40.0f};
-    std::uint32_t k = 0;
-    for (float x : xs) {
-      const math::SinCos<float> r = math::sincos(x);
-      t.str("fastmath").u(k++).str(" ").f(x).str(" ").f(r.sin).str(" ").f(r.cos).str(" ").f(math::exp(x))
-          .str(" ").f(math::tanh(x));
-      line(t);
-    }
   }
-  t.str("stack used ").u(static_cast<std::uint32_t>(stack_steps)).str(" of ").u(static_cast<std::uint32_t>(board::stack_size()));
-  line(t);
-  // The last sample, exactly: counts (and the previous sample's), measured state, reference, period,
-  // torque, duty.
+}
+
+/// The last sample, exactly: counts (and the previous sample's), measured state, reference, period, torque,
+/// duty.
+void report_last_sample(const App& a, Text& t, const StepRun& r) noexcept {
+  const ControlInput<float, 6>& in = a.input();
   t.str("in counts");
-  for (std::uint16_t c : counts) t.str(" ").u(c);
+  for (std::uint16_t c : r.counts) t.str(" ").u(c);
   line(t);
   t.str("in counts_prev");
-  for (std::uint16_t c : prev) t.str(" ").u(c);
+  for (std::uint16_t c : r.prev) t.str(" ").u(c);
   line(t);
   put_vec(t, "in q", in.q);
   line(t);
@@ -212,10 +223,36 @@ int run_selftest() noexcept {
   line(t);
   t.str("in dt ").f(in.dt);
   line(t);
-  put_vec(t, "out tau", out.tau);
+  put_vec(t, "out tau", a.output().tau);
   line(t);
   put_vec(t, "out duty", a.duty());
   line(t);
+}
+
+}  // namespace
+
+int run_selftest() noexcept {
+  App& a = app();
+  Text t;
+  const hal::BoardInfo& b = hal::info();
+  t.str("selftest board ").str(b.name).str(" controller ").str(Controller::kName).str(" unit ")
+      .str(b.cost_is_instructions ? "instructions" : "cycles");
+  line(t);
+  const App::Reference ref = selftest_reference();
+  std::uint16_t base[6];
+  for (int i = 0; i < 6; ++i) base[i] = drive::angle_to_count(a.calibration().joint[i], kQ0[i], b.adc_full_scale);
+  if (!start_run(a)) {
+    t.str("FAIL start refused");
+    line(t);
+    return board::kExitCheckFailed;
+  }
+  const StepRun r = run_steps(a, t, ref, base);
+  bool ok = r.ok;
+  ok = report_breakdown(a, t, r) && ok;
+  report_elementary(a, t);
+  t.str("stack used ").u(static_cast<std::uint32_t>(r.stack_used)).str(" of ").u(static_cast<std::uint32_t>(board::stack_size()));
+  line(t);
+  report_last_sample(a, t, r);
   t.str(ok ? "PASS" : "FAIL");
   line(t);
   return ok ? board::kExitOk : board::kExitCheckFailed;

@@ -91,7 +91,7 @@ class Host {
  public:
   Host() {
     g_board = FakeBoard{};
-    app_ = std::make_unique<App>(iust6r_params(), default_params(), default_calibration(iust6r_params()));
+    app_ = std::make_unique<App>(model_, default_params(), default_calibration(model_));
     app_->boot();
   }
   App& app() { return *app_; }
@@ -166,6 +166,7 @@ class Host {
   }
 
  private:
+  const Model<float, 6> model_{model_params()};  // the application and its controller refer to it
   std::unique_ptr<App> app_;
   FrameDecoder dec_;
   std::uint16_t seq_ = 1;
@@ -218,9 +219,9 @@ TEST(FirmwareApp, PilSampleGivesTheControllersDutiesThroughEq41) {
   EXPECT_EQ(d.sample, 2u);
   EXPECT_GT(d.cost(), 0u);
   // An independent evaluation: the same float controller on the same input, then eq. (4.1).
-  const Model<float, 6> m(iust6r_params());
+  const Model<float, 6> m(model_params());
   Controller c(m, default_params());
-  const drive::AdcCalibration<float, 6> cal = default_calibration(iust6r_params());
+  const drive::AdcCalibration<float, 6> cal = default_calibration(m);
   ControlInput<float, 6> in;
   for (int i = 0; i < 6; ++i) {
     in.q(i) = cal.joint[i].angle(p.counts[i]);

@@ -167,7 +167,8 @@ TEST_F(QemuSelftest, TargetAdcAndSpeedMatchTheHost) {
   const std::vector<unsigned> c = counts(*run_, "in counts"), cp = counts(*run_, "in counts_prev");
   ASSERT_EQ(c.size(), 6u);
   ASSERT_EQ(cp.size(), 6u);
-  const drive::AdcCalibration<float, 6> cal = default_calibration(iust6r_params());
+  const Model<float, 6> model(model_params());
+  const drive::AdcCalibration<float, 6> cal = default_calibration(model);
   const VecN<float, 6> q = vec(*run_, "in q"), qd = vec(*run_, "in qd");
   const float dt = bits(run_->rows["in dt"].at(0));
   EXPECT_EQ(dt, 1.0f / 1000.0f);
