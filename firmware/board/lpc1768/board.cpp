@@ -276,8 +276,11 @@ void pwm_read(float duty[kJoints]) noexcept {
 }
 
 std::size_t uart_read(std::uint8_t* dst, std::size_t cap) noexcept {
+  // The main loop's use of a ring is a critical section (ring_buffer.hpp).
+  irq_off();
   std::size_t n = 0;
   while (n < cap && g_rx.pop(dst[n])) ++n;
+  irq_on();
   return n;
 }
 

@@ -244,11 +244,12 @@ void pwm_read(float duty[kJoints]) noexcept {
 }
 
 std::size_t uart_read(std::uint8_t* dst, std::size_t cap) noexcept {
+  // The main loop's use of a ring is a critical section (ring_buffer.hpp): the drain and the pops.
   irq_off();
   ::uart_drain_rx();  // also here, so that no byte can wait for an interrupt that does not come
-  irq_on();
   std::size_t n = 0;
   while (n < cap && g_rx.pop(dst[n])) ++n;
+  irq_on();
   return n;
 }
 
