@@ -62,6 +62,50 @@ add_library(ismc_fw_app OBJECT
   ${ISMC_FW}/board/common/runtime.cpp)
 target_link_libraries(ismc_fw_app PUBLIC ismc_fw_options)
 
+# MCU-safe headers: the only headers of include/ismc/ the images may include, directly or through another
+# (docs/firmware-protocol.md, "MCU-safe headers"). Each is header-only and allocates nothing, throws nothing,
+# does no I/O and reads no file format. The check below runs the compiler's dependency output over every
+# firmware source and fails the build when any other header of include/ismc/ appears.
+set(ISMC_MCU_SAFE_HEADERS
+  ismc/core/fast_math.hpp ismc/core/status.hpp ismc/core/types.hpp
+  ismc/model/model.hpp ismc/model/link.hpp ismc/model/data.hpp ismc/model/iust6r_table.hpp
+  ismc/kinematics/forward_kinematics.hpp
+  ismc/dynamics/rnea.hpp ismc/dynamics/bias.hpp
+  ismc/control/controller.hpp ismc/control/params.hpp ismc/control/mass_times.hpp
+  ismc/control/pd_gravity.hpp ismc/control/computed_torque.hpp ismc/control/smc.hpp
+  ismc/control/boundary_layer_smc.hpp ismc/control/ismc.hpp ismc/control/registry.hpp
+  ismc/control/paper_gains.hpp
+  ismc/drive/adc.hpp ismc/drive/motor_duty.hpp ismc/drive/velocity.hpp
+  ismc/link/crc16.hpp ismc/link/wire.hpp ismc/link/frame.hpp ismc/link/messages.hpp ismc/link/safety.hpp
+  ismc/pipeline/sample_pipeline.hpp
+  ismc/trajectory/quintic.hpp)
+
+file(GLOB ISMC_FW_CHECK_SOURCES CONFIGURE_DEPENDS ${ISMC_FW}/app/*.cpp ${ISMC_FW}/board/*/*.cpp)
+string(TOUPPER "${CMAKE_BUILD_TYPE}" ISMC_FW_BUILD_TYPE)
+separate_arguments(ISMC_FW_CHECK_FLAGS UNIX_COMMAND "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${ISMC_FW_BUILD_TYPE}}")
+list(APPEND ISMC_FW_CHECK_FLAGS -std=c++20 -I${ISMC_ROOT}/include -I${ISMC_FW} -isystem ${ISMC_EIGEN_DIR}
+     -DEIGEN_NO_MALLOC -DEIGEN_NO_IO -DEIGEN_DONT_VECTORIZE "-DISMC_FW_CONTROLLER=\"${ISMC_FW_CONTROLLER}\""
+     -DISMC_HAS_SELFTEST=1)
+set(ISMC_FW_CHECK_STAMP ${CMAKE_CURRENT_BINARY_DIR}/mcu_safe_headers.stamp)
+set(ISMC_FW_CHECK_ARGS ${CMAKE_CURRENT_BINARY_DIR}/mcu_safe_headers_args.cmake)
+file(CONFIGURE OUTPUT ${ISMC_FW_CHECK_ARGS} CONTENT [==[
+set(CXX [[@CMAKE_CXX_COMPILER@]])
+set(FLAGS [[@ISMC_FW_CHECK_FLAGS@]])
+set(SOURCES [[@ISMC_FW_CHECK_SOURCES@]])
+set(INCLUDE_ROOT [[@ISMC_ROOT@/include]])
+set(ALLOWED [[@ISMC_MCU_SAFE_HEADERS@]])
+set(STAMP [[@ISMC_FW_CHECK_STAMP@]])
+set(DEPFILE [[@ISMC_FW_CHECK_STAMP@.d]])
+]==] @ONLY)
+add_custom_command(OUTPUT ${ISMC_FW_CHECK_STAMP}
+  COMMAND ${CMAKE_COMMAND} -DARGS=${ISMC_FW_CHECK_ARGS} -P ${ISMC_FW}/cmake/check_mcu_safe.cmake
+  DEPENDS ${ISMC_FW}/cmake/check_mcu_safe.cmake ${ISMC_FW_CHECK_ARGS} ${ISMC_FW_CHECK_SOURCES}
+  DEPFILE ${ISMC_FW_CHECK_STAMP}.d
+  COMMENT "Checking that the firmware includes only MCU-safe headers of include/ismc"
+  VERBATIM)
+add_custom_target(ismc_fw_mcu_safe_headers ALL DEPENDS ${ISMC_FW_CHECK_STAMP})
+add_dependencies(ismc_fw_app ismc_fw_mcu_safe_headers)
+
 find_program(ISMC_QEMU qemu-system-arm)
 enable_testing()
 
@@ -99,3 +143,21 @@ if(ISMC_QEMU)
            COMMAND ${CMAKE_COMMAND} -DQEMU=${ISMC_QEMU} -DELF=$<TARGET_FILE:ismc-mps2> -P ${ISMC_FW}/cmake/run_selftest.cmake)
   set_tests_properties(mps2_selftest PROPERTIES TIMEOUT 120)
 endif()
+
+# The MCU-safe header check refuses a source that includes a host-only header (firmware/cmake/mcu_safe_probe.cpp).
+set(ISMC_FW_PROBE_ARGS ${CMAKE_CURRENT_BINARY_DIR}/mcu_safe_probe_args.cmake)
+set(ISMC_FW_PROBE_SOURCES ${ISMC_FW}/cmake/mcu_safe_probe.cpp)
+set(ISMC_FW_PROBE_STAMP ${CMAKE_CURRENT_BINARY_DIR}/mcu_safe_probe.stamp)
+file(CONFIGURE OUTPUT ${ISMC_FW_PROBE_ARGS} CONTENT [==[
+set(CXX [[@CMAKE_CXX_COMPILER@]])
+set(FLAGS [[@ISMC_FW_CHECK_FLAGS@]])
+set(SOURCES [[@ISMC_FW_PROBE_SOURCES@]])
+set(INCLUDE_ROOT [[@ISMC_ROOT@/include]])
+set(ALLOWED [[@ISMC_MCU_SAFE_HEADERS@]])
+set(STAMP [[@ISMC_FW_PROBE_STAMP@]])
+set(DEPFILE [[@ISMC_FW_PROBE_STAMP@.d]])
+]==] @ONLY)
+add_test(NAME mcu_safe_check_rejects_host_headers
+         COMMAND ${CMAKE_COMMAND} -DARGS=${ISMC_FW_PROBE_ARGS} -P ${ISMC_FW}/cmake/check_mcu_safe.cmake)
+set_tests_properties(mcu_safe_check_rejects_host_headers PROPERTIES
+                     PASS_REGULAR_EXPRESSION "ismc/model/description.hpp \\(read by")
