@@ -66,9 +66,18 @@ using SpeedMode = drive::SpeedMode;
 ///      sample after reset() has speed 0 in difference mode, and passes unfiltered and seeds the filter;
 ///   3. angles-in path only: an optional one-sample delay (the caller sees the previous sample's q and qd;
 ///      the first sample sees its own).
-/// These are the semantics of the simulator's sensor chain (sim/sensors.hpp: quantisation, measured or
-/// difference speed, low-pass, delay): Sensing<double, N>::from_angles gives its numbers bit for bit, and
-/// Sensing<float, N>::from_counts those of the firmware.
+/// These are the semantics of the simulator's own sensor chain (quantisation, measured or difference speed,
+/// low-pass, delay; sim/sensors.hpp until the simulator switches to this class): Sensing<double, N>::
+/// from_angles gives its numbers bit for bit (tests/pipeline/sensing_matches_sim_sensors_test.cpp), and
+/// Sensing<float, N>::from_counts is the firmware's sensing.
+///
+/// A simulator builds it from its sensor options as that test does: per joint
+///   cal.joint[i] = drive::linear_calibration<double>(range_min(i), range_max(i), bits, range_min(i), range_max(i));
+///   Sensing<double, N> s(cal);
+///   s.configure(T, difference ? SpeedMode::difference : SpeedMode::measured, lowpass_hz);
+///   s.set_angle_quantization(quantize ? bits : 0);
+///   s.set_delay(delay_one_sample);
+/// then each sample s.from_angles(q, qd, q_m, qd_m), and s.reset() at the start of a run.
 template <typename S, int N> class Sensing {
  public:
   using Scalar = S;
