@@ -5,6 +5,7 @@
 /// link (set_param, set_calibration, start) except the controller type and the robot model.
 
 #include <string_view>
+#include <type_traits>
 
 #include "ismc/control/paper_gains.hpp"
 #include "ismc/control/registry.hpp"
@@ -48,12 +49,13 @@ inline ModelParams<float, 6> model_params() noexcept { return iust6r::params<flo
 
 /// ISMC: the gains of the paper's 6R tracking case, Table 6 (control/paper_gains.hpp). The other laws
 /// (chosen for measurements) start from their parameter tables' defaults; every gain can be set over the link.
-inline Controller::Params default_params() noexcept {
-  if constexpr (kControllerType == ControllerType::ismc)
+template <typename P> P default_params_of() noexcept {
+  if constexpr (std::is_same_v<P, IsmcParams<float, 6>>)
     return paper::ismc_params<float>(paper::kTable6);
   else
-    return Controller::Params{};
+    return P{};
 }
+inline Controller::Params default_params() noexcept { return default_params_of<Controller::Params>(); }
 
 /// Default potentiometer calibration (drive::default_calibration): a 12-bit reading spread over [-pi, pi] (as
 /// the simulator's default sensor model), valid within the joint limits plus drive::kAdcMarginRad.

@@ -198,7 +198,8 @@ TEST_F(SixR, FloatControllerFollowsTheDoubleOne) {
     ASSERT_NE(di, nullptr);
     pf.*(info.member) = (params.*(di->member)).template cast<float>();
   }
-  Ismc<float, 6> cf(nominal.cast<float>(), pf);
+  const Model<float, 6> nominal_f = nominal.cast<float>();  // the controller refers to its model
+  Ismc<float, 6> cf(nominal_f, pf);
   ASSERT_TRUE(simulate(plant, cd, table, q0, VecN<double, 6>::Zero(), o, &a).ok());
   ASSERT_TRUE(simulate(plant, cf, table, q0, VecN<double, 6>::Zero(), o, &b).ok());
   double dq = 0, du = 0, umax = 0;
