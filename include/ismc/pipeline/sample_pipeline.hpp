@@ -32,12 +32,14 @@
 ///     safety.rearm();                                          // so never poll() (no link timeout) and
 ///     safety.start(0, 1);                                      // the timeout value is never looked at
 ///     // each sample:
-///     if (safety.outputs_enabled()) {                          // running: one step; else nothing
-///       const pipeline::Outcome o = pipe.step(counts, ref, safety);
-///       // reply: o.status, pipe.duty() (zero once o.tripped()), pipe.output().tau, pipe.input().qd,
-///       // pipe.output().s; ++sample
+///     if (safety.outputs_enabled()) {                          // running: one step; else nothing is
+///       const pipeline::Outcome o = pipe.step(counts, ref, safety);   // computed and the reply's duties
+///       // reply: o.status, pipe.duty() (zero once o.tripped()),      // stay zero
+///       // pipe.output().tau, pipe.input().qd, pipe.output().s; ++sample
 ///     }
-///     // reply: safety.state(), safety.fault() (to_string(fault) names it)
+///     // reply: safety.state(), safety.fault() (link::to_string(fault) names it)
+/// The calibration is the one the host sends to a real target: drive::default_calibration(plant_model,
+/// range_min, range_max, adc_bits) in float.
 ///
 /// MCU-safe: header-only, no heap, no exceptions, no I/O; float on the firmware.
 
