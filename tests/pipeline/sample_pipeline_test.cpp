@@ -205,6 +205,18 @@ TEST(SamplePipeline, PilTwinRecipeStopsAtTheFirstFault) {
   for (int i = 0; i < 6; ++i) EXPECT_EQ(f.pipe.duty()(i), 0.0f);
 }
 
+TEST(SamplePipeline, MeasuredSpeedModeUsesTheGivenSpeed) {
+  Fixture f;
+  ASSERT_TRUE(f.pipe.configure(1e-3f, SpeedMode::measured, 0.0f));
+  f.run();
+  std::uint16_t c[6];
+  f.counts_at(kPose, c);
+  const VecN<float, 6> qd = VecN<float, 6>::Constant(0.25f);
+  f.pipe.set_measured_speed(qd);
+  EXPECT_TRUE(f.pipe.step(c, reference_near_pose(), f.safety).ran);
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(f.pipe.input().qd(i), 0.25f) << i;
+}
+
 TEST(SamplePipeline, RunsInDoubleToo) {
   const Model<double, 6> m(iust6r::params<double>());
   drive::AdcCalibration<double, 6> cal;

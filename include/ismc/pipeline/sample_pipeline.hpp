@@ -226,7 +226,8 @@ template <JointController C> class SamplePipeline {
   }
 
   /// One sample: counts (N of them) and the reference in; duties in duty(), zero unless `safety` is running.
-  /// 1. Sensing::from_counts (in difference mode; in measured mode input().qd is the measured speed);
+  /// 1. Sensing::from_counts (difference mode: the speed from the angles; measured mode: the speed given to
+  ///    set_measured_speed() before the step, through the optional low-pass);
   /// 2. the law, only while the outputs are enabled and every count was valid (else a zero output);
   /// 3. duty of eq. (4.1) from the torque and the speed estimate;
   /// 4. the fault of the sample (link::sample_fault: ADC range, controller status, finiteness) trips
@@ -259,6 +260,9 @@ template <JointController C> class SamplePipeline {
     timing(Phase::gated);
     return Outcome{st, bad, dr, f, ran};
   }
+
+  /// Measured speed mode only: the speed the next step() passes to Sensing::from_counts.
+  void set_measured_speed(const Vec& qd) noexcept { in_.qd = qd; }
 
   const ControlInput<S, N>& input() const noexcept { return in_; }
   const ControlOutput<S, N>& output() const noexcept { return out_; }
