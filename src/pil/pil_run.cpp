@@ -11,17 +11,17 @@
 
 #include <fmt/format.h>
 
-#include "ismc/control/ismc.hpp"
+#include "ismc/control/registry.hpp"
 #include "ismc/drive/adc.hpp"
 #include "ismc/drive/motor_duty.hpp"
-#include "ismc/drive/velocity.hpp"
+#include "ismc/model/iust6r_table.hpp"
+#include "ismc/pipeline/sample_pipeline.hpp"
 #include "ismc/core/errors.hpp"
 #include "ismc/io/trajectory_csv.hpp"
 #include "ismc/run/run.hpp"
 #include "ismc/run/trace.hpp"
 #include "ismc/sim/closed_loop.hpp"
 #include "ismc/kinematics/forward_kinematics.hpp"
-#include "ismc/model/builtin.hpp"
 #include "ismc/pil/pil.hpp"
 
 namespace ismc {
@@ -29,33 +29,39 @@ namespace ismc {
 namespace {
 
 constexpr int N = 6;
-using Controller = Ismc<float, N>;  // the law the firmware images run (firmware/app/config.hpp)
-/// Margin beyond each joint limit inside which a reading is still an angle (as firmware/app/config.hpp).
-constexpr double kAdcMarginRad = 0.0872664626;
 
 [[noreturn]] void refuse(const Scenario& sc, const std::string& what) {
   throw InputError(ErrorKind::bad_file, fmt::format("{}: processor-in-the-loop: {}", sc.source, what));
 }
 
 /// The calibration sent to the target: a converter of sensors.adc_bits over [range_min, range_max] per joint,
-/// valid within the joint limits plus the margin (the firmware's own default has the same form).
+/// valid within the joint limits plus the firmware's margin (drive::default_calibration, as the firmware's
+/// own default).
 drive::AdcCalibration<float, N> calibration(const Scenario& sc, const Model<double, N>& plant) {
-  drive::AdcCalibration<float, N> c;
-  for (int i = 0; i < N; ++i) {
-    const LinkParams<double>& l = plant.link(i);
-    c.joint[i] = drive::linear_calibration<float>(
-        static_cast<float>(sc.sensors.range_min(i)), static_cast<float>(sc.sensors.range_max(i)), sc.sensors.adc_bits,
-        static_cast<float>(l.q_min - kAdcMarginRad), static_cast<float>(l.q_max + kAdcMarginRad));
-  }
-  return c;
+  const VecN<float, N> lo = sc.sensors.range_min.head<N>().cast<float>(), hi = sc.sensors.range_max.head<N>().cast<float>();
+  return drive::default_calibration<float, N>(plant, lo, hi, sc.sensors.adc_bits);
 }
 
-/// The controller parameters resolved as run_scenario() resolves them (defaults, then the file's).
-IsmcParams<double, N> resolved_params(const Scenario& sc) {
-  IsmcParams<double, N> p;
+/// The scenario's controller parameters of law P (defaults, then the file's), as run_scenario() resolves them.
+template <typename P> P resolved_params(const Scenario& sc) {
+  P p;
   for (const ControllerSetting& s : sc.controller_params)
     for (int j = 0; j < N; ++j) (void)set_param(p, s.name, j, s.values[static_cast<std::size_t>(j)]);
   return p;
+}
+
+/// Calls f(name, values) for every parameter of the scenario's law, in its table's order, with the values as
+/// the firmware stores them (float).
+template <typename F> void for_each_param(const Scenario& sc, F&& f) {
+  visit_law(sc.controller, [&](auto law) {
+    using P = typename decltype(law)::template params<double, N>;
+    const P p = resolved_params<P>(sc);
+    for (const auto& d : param_table<P>) {
+      float v[N];
+      for (int i = 0; i < N; ++i) v[i] = static_cast<float>((p.*d.member)(i));
+      f(d.name, v);
+    }
+  });
 }
 
 /// What answers a sample: the link to a target, or the twin.
@@ -74,89 +80,71 @@ class LinkTarget final : public SampleTarget {
   PilLink& link_;
 };
 
-/// The firmware's per-sample pipeline (firmware/app/firmware.hpp, Firmware::step and pil_sample) on the host,
-/// in float, from the same headers: counts to angles (drive/adc.hpp), speed by difference and low-pass
-/// (drive/velocity.hpp), the controller on the firmware's model (built-in iust6r in float, no payload, the
-/// torque split off as on the target), duty of eq. (4.1) (drive/motor_duty.hpp), and the fault rules of
-/// link/safety.hpp. tests/pil/pil_test.cpp checks it against the firmware in QEMU, sample by sample.
-class TwinTarget final : public SampleTarget {
+/// The firmware's per-sample pipeline on the host (pipeline/sample_pipeline.hpp, the code Firmware::step runs),
+/// in float, for the scenario's law: counts to angles, speed by difference and low-pass, the law on the
+/// firmware's model (the iust6r table in float, no payload, the torque split off as on the target), duty of
+/// eq. (4.1), the fault rules and the safety gate, behaving as the firmware in PIL mode (Firmware::pil_sample):
+/// from the first fault on it computes nothing and answers zero duty. tests/pil/pil_test.cpp checks it against
+/// the firmware in QEMU, sample by sample.
+template <JointController C> class TwinTarget final : public SampleTarget {
  public:
-  TwinTarget(const Model<float, N>& model, const IsmcParams<float, N>& params, const drive::AdcCalibration<float, N>& cal,
-             float period, float cutoff_hz)
-      : model_(model), ctrl_(model_, params), motor_(drive::MotorLine<float, N>::from_model(model_)), cal_(cal),
-        period_(period) {
-    ctrl_.set_torque_split(false);
-    vel_.configure(period, cutoff_hz);
-    ctrl_.reset();
+  TwinTarget(const typename C::Params& params, const drive::AdcCalibration<float, N>& cal, float period, float cutoff_hz)
+      : model_(iust6r::params<float>()), pipe_(model_, params, cal) {
+    pipe_.controller().set_torque_split(false);
+    (void)pipe_.configure(period, pipeline::SpeedMode::difference, cutoff_hz);
+    safety_.rearm();
+    safety_.start(0, 1);  // no link on the host: never polled, so the timeout never runs
   }
   link::PilDuties step(const link::PilSample& m) override {
     link::PilDuties r;
     r.sample_seq = 0;
-    if (running_) {
-      const int bad = cal_.to_angles(m.counts, in_.q);
-      if (bad < 0) in_.qd = vel_.update(in_.q);
-      Status st = Status::ok;
-      if (bad < 0) {
-        for (int i = 0; i < N; ++i) {
-          in_.q_des(i) = m.q_des[i];
-          in_.qd_des(i) = m.qd_des[i];
-          in_.qdd_des(i) = m.qdd_des[i];
-        }
-        in_.dt = period_;
-        st = ctrl_.update(in_, out_);
-      } else {
-        out_.set_zero();
-      }
-      VecN<float, N> duty;
-      const drive::DutyResult dr = drive::torque_to_duty(motor_, out_.tau, in_.qd, duty);
-      fault_ = link::sample_fault(bad < 0, st, dr.ok());
-      if (fault_ != link::Fault::none) {
-        running_ = false;
-        duty.setZero();
-      }
-      r.status = static_cast<std::uint8_t>(st);
+    if (safety_.outputs_enabled()) {
+      pipeline::Reference<float, N> ref;
       for (int i = 0; i < N; ++i) {
-        r.duty[i] = duty(i);
-        r.tau[i] = out_.tau(i);
-        r.qd[i] = in_.qd(i);
-        r.s[i] = out_.s(i);
+        ref.q(i) = m.q_des[i];
+        ref.qd(i) = m.qd_des[i];
+        ref.qdd(i) = m.qdd_des[i];
+      }
+      const pipeline::Outcome o = pipe_.step(m.counts, ref, safety_);
+      r.status = static_cast<std::uint8_t>(o.status);
+      for (int i = 0; i < N; ++i) {
+        r.duty[i] = pipe_.duty()(i);
+        r.tau[i] = pipe_.output().tau(i);
+        r.qd[i] = pipe_.input().qd(i);
+        r.s[i] = pipe_.output().s(i);
       }
       ++sample_;
     }
-    r.state = static_cast<std::uint8_t>(running_ ? link::SafetyState::running : link::SafetyState::disarmed);
-    r.fault = static_cast<std::uint8_t>(fault_);
+    r.state = static_cast<std::uint8_t>(safety_.state());
+    r.fault = static_cast<std::uint8_t>(safety_.fault());
     r.sample = sample_;
     return r;
   }
 
  private:
   Model<float, N> model_;
-  Controller ctrl_;
-  drive::MotorLine<float, N> motor_;
-  drive::AdcCalibration<float, N> cal_;
-  drive::VelocityEstimator<float, N> vel_;
-  ControlInput<float, N> in_;
-  ControlOutput<float, N> out_;
-  float period_;
-  bool running_ = true;
-  link::Fault fault_ = link::Fault::none;
+  pipeline::SamplePipeline<C> pipe_;
+  link::SafetyMonitor safety_;
   std::uint32_t sample_ = 0;
 };
 
-const char* fault_name(std::uint8_t f) {
-  switch (static_cast<link::Fault>(f)) {
-    case link::Fault::none: return "none";
-    case link::Fault::stop_command: return "stop_command";
-    case link::Fault::link_timeout: return "link_timeout";
-    case link::Fault::adc_range: return "adc_range";
-    case link::Fault::non_finite: return "non_finite";
-    case link::Fault::controller_status: return "controller_status";
-    case link::Fault::parameter_refused: return "parameter_refused";
-    case link::Fault::deadline_miss: return "deadline_miss";
-    case link::Fault::watchdog_reset: return "watchdog_reset";
-  }
-  return "unknown";
+/// The twin of the scenario's law.
+std::unique_ptr<SampleTarget> make_twin(const Scenario& sc, const drive::AdcCalibration<float, N>& cal) {
+  return visit_law(sc.controller, [&](auto law) -> std::unique_ptr<SampleTarget> {
+    using C = typename decltype(law)::template controller<float, N>;
+    using Pd = typename decltype(law)::template params<double, N>;
+    const Pd pd = resolved_params<Pd>(sc);
+    typename C::Params pf;
+    for (const auto& d : param_table<Pd>)
+      for (int i = 0; i < N; ++i)
+        (void)set_param(pf, d.name, i, static_cast<double>(static_cast<float>((pd.*d.member)(i))));
+    return std::make_unique<TwinTarget<C>>(pf, cal, static_cast<float>(sc.period_s),
+                                           static_cast<float>(sc.sensors.lowpass_hz));
+  });
 }
+
+/// The firmware's name of a fault code (link/safety.hpp holds the one list).
+const char* fault_name(std::uint8_t f) { return link::to_string(static_cast<link::Fault>(f)); }
 
 /// Configures a target over the link for the scenario; throws InputError(firmware) on a refusal.
 void configure(PilLink& l, const Scenario& sc, const link::HelloReply& h, const drive::AdcCalibration<float, N>& cal,
@@ -170,18 +158,21 @@ void configure(PilLink& l, const Scenario& sc, const link::HelloReply& h, const 
     throw InputError(ErrorKind::firmware, fmt::format("{}: protocol {} with {} joints, expected protocol {} with {}",
                                                       l.description(), h.protocol_version, h.dof, link::kProtocolVersion, N));
   const std::string ctrl(h.controller, strnlen(h.controller, sizeof h.controller));
-  if (ctrl != to_string(sc.controller))
-    throw InputError(ErrorKind::bad_file, fmt::format("{}: the firmware runs controller '{}', the scenario asks for '{}'",
-                                                      sc.source, ctrl, to_string(sc.controller)));
+  ControllerType fw_law{};
+  if (!find_law(ctrl, fw_law) || fw_law != sc.controller)
+    throw InputError(ErrorKind::bad_file,
+                     fmt::format("{}: controller.type: the firmware image runs '{}', the scenario asks for '{}' ({}); "
+                                 "build the image with -DISMC_FW_CONTROLLER={} or run the scenario's law with --twin",
+                                 sc.source, ctrl, to_string(sc.controller), law_info(sc.controller).name,
+                                 to_string(sc.controller)));
   if (const link::Ack a = l.command(link::Rearm{}); a.result != link::Result::ok) refused("rearm", a);
-  const IsmcParams<double, N> p = resolved_params(sc);
-  for (const auto& d : param_table<IsmcParams<double, N>>) {
+  for_each_param(sc, [&](const char* name, const float* v) {
     link::SetParam m;
-    m.set_name(d.name);
+    m.set_name(name);
     m.joint_mask = (1u << N) - 1u;
-    for (int i = 0; i < N; ++i) m.value[i] = static_cast<float>((p.*d.member)(i));
-    if (const link::Ack a = l.command(m); a.result != link::Result::ok) refused(d.name, a);
-  }
+    for (int i = 0; i < N; ++i) m.value[i] = v[i];
+    if (const link::Ack a = l.command(m); a.result != link::Result::ok) refused(name, a);
+  });
   for (int i = 0; i < N; ++i) {
     link::SetCalibration m;
     m.joint = static_cast<std::uint8_t>(i);
@@ -208,8 +199,6 @@ void check_pil_scenario(const Scenario& sc) {
   if (sc.model != "iust6r")
     refuse(sc, fmt::format("plant.model: the firmware carries the built-in iust6r model as its nominal model, found '{}'",
                            sc.model));
-  if (sc.controller != ControllerType::ismc)
-    refuse(sc, fmt::format("controller.type: the firmware images run ismc, found {}", to_string(sc.controller)));
   if (sc.nominal_payload.mass != 0.0)
     refuse(sc, "controller.nominal_payload: the firmware's model has no payload; use 0 (the plant may carry one)");
   const double rate = 1.0 / sc.period_s;
@@ -341,13 +330,7 @@ PilResult run_pil(const Scenario& sc, const PilOptions& o, Trace* trace) {
   std::unique_ptr<SampleTarget> target;
   if (o.target == PilTarget::twin) {
     res.target = "twin";
-    const IsmcParams<double, N> pd = resolved_params(sc);
-    IsmcParams<float, N> pf;
-    for (const auto& d : param_table<IsmcParams<double, N>>)
-      for (int i = 0; i < N; ++i) (void)set_param(pf, d.name, i, static_cast<double>(static_cast<float>((pd.*d.member)(i))));
-    const Model<float, N> fw_model = builtin_model("iust6r")->model<float, N>();
-    target = std::make_unique<TwinTarget>(fw_model, pf, cal, static_cast<float>(sc.period_s),
-                                          static_cast<float>(sc.sensors.lowpass_hz));
+    target = make_twin(sc, cal);
   } else {
     res.target = o.target == PilTarget::qemu ? "qemu" : "serial";
     lnk = PilLink::open(o);

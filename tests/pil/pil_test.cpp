@@ -23,6 +23,11 @@
 #include "ismc/io/scenario.hpp"
 #include "ismc/link/messages.hpp"
 #include "ismc/pil/pil.hpp"
+#include "ismc/analysis/dlcc.hpp"
+#include "ismc/control/registry.hpp"
+#include "ismc/run/run.hpp"
+#include "ismc/drive/adc.hpp"
+#include "ismc/model/iust6r_table.hpp"
 
 namespace ismc {
 namespace {
@@ -249,10 +254,71 @@ TEST_F(Pil, ANanGainIsRefusedTripsAndIsNotApplied) {
   for (int i = 0; i < 6; ++i) EXPECT_EQ(again.duty[i], before.duty[i]) << "joint " << i + 1;
 }
 
+TEST_F(Pil, AnImageRunningAnotherLawIsRefusedNamingBoth) {
+  // The default image runs ISMC (firmware/app/config.hpp): a scenario asking for SMC is refused at the hello.
+  try {
+    (void)run_pil(with_controller(track(0.01), ControllerType::smc), qemu_options(), nullptr);
+    ADD_FAILURE() << "not refused";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(e.kind(), ErrorKind::bad_file) << m;
+    EXPECT_NE(m.find("'ismc'"), std::string::npos) << m;
+    EXPECT_NE(m.find("'smc'"), std::string::npos) << m;
+  }
+}
+
+// The twin runs the scenario's law, with the scenario's gains, on the firmware's model through the board's
+// pipeline: for every law of the registry the run completes, and its first command equals that law's update
+// on the first decoded sample (the angles of the first ADC counts, speed 0), computed here directly.
+TEST(PilTwin, RunsEveryLawOfTheRegistryWithTheScenariosGains) {
+  for (const LawInfo& law : kLaws) {
+    SCOPED_TRACE(law.keyword);
+    const Scenario sc = with_controller(
+        load_scenario(std::string(ISMC_SOURCE_DIR) + "/examples/iust6r_track.yaml",
+                      {"sim.duration=0.2", "sensors={quantize: true, velocity: difference, lowpass_hz: 20}"}),
+        law.type);
+    PilOptions t;
+    t.target = PilTarget::twin;
+    Trace twin;
+    const PilResult tw = run_pil(sc, t, &twin);
+    ASSERT_EQ(tw.result.status, "ok") << tw.fault;
+    ASSERT_EQ(static_cast<long>(twin.rows()), sc.expected_samples());
+    visit_law(law.type, [&](auto e) {
+      using C = typename decltype(e)::template controller<float, 6>;
+      typename C::Params pf;
+      for (const ControllerSetting& cs : sc.controller_params)
+        for (int j = 0; j < 6; ++j)
+          ASSERT_TRUE(set_param(pf, cs.name, j, static_cast<double>(static_cast<float>(cs.values[static_cast<std::size_t>(j)]))).ok());
+      const Model<double, 6> plant(sc.robot.params<6>());
+      const drive::AdcCalibration<float, 6> cal = drive::default_calibration<float, 6>(
+          plant, VecN<float, 6>(sc.sensors.range_min.head<6>().cast<float>()),
+          VecN<float, 6>(sc.sensors.range_max.head<6>().cast<float>()), sc.sensors.adc_bits);
+      const Model<float, 6> fw(iust6r::params<float>());
+      C c(fw, pf);
+      ControlInput<float, 6> in;
+      const auto& ref = std::get<JointTable<double, 6>>(sc.reference.table);
+      for (int i = 0; i < 6; ++i) {
+        drive::JointCalibration<double> cd;
+        cd.offset_rad = cal.joint[i].offset_rad;
+        cd.gain_rad_per_count = cal.joint[i].gain_rad_per_count;
+        const std::uint16_t count = drive::angle_to_count(cd, sc.initial_q(i), std::uint16_t((1u << sc.sensors.adc_bits) - 1u));
+        in.q(i) = cal.joint[i].angle(count);
+        in.q_des(i) = static_cast<float>(ref.sample(0).q(i));
+        in.qd_des(i) = static_cast<float>(ref.sample(0).qd(i));
+        in.qdd_des(i) = static_cast<float>(ref.sample(0).qdd(i));
+      }
+      in.dt = static_cast<float>(sc.period_s);
+      ControlOutput<float, 6> out;
+      ASSERT_EQ(c.update(in, out), Status::ok);
+      for (int i = 0; i < 6; ++i)
+        EXPECT_EQ(twin.column("ucmd" + std::to_string(i + 1))[0], static_cast<double>(out.tau(i))) << "joint " << i + 1;
+    });
+  }
+}
+
 TEST(PilScenario, RefusesWhatTheFirmwareCannotRun) {
   const std::string dir = std::string(ISMC_SOURCE_DIR) + "/examples/";
   EXPECT_THROW(check_pil_scenario(load_scenario(dir + "two_link_table3_ismc.yaml")), InputError);
-  EXPECT_THROW(check_pil_scenario(load_scenario(dir + "iust6r_track.yaml", {"controller.type=smc"})), InputError);
   EXPECT_THROW(check_pil_scenario(load_scenario(dir + "iust6r_track.yaml", {"controller.nominal_payload.mass=0.2"})),
                InputError);
   EXPECT_THROW(check_pil_scenario(load_scenario(dir + "iust6r_track.yaml", {"sim.period=0.0007", "sim.substep=0.0007"})), InputError);

@@ -1,8 +1,9 @@
 #pragma once
 /// @file
 /// The host's sample stage of the closed loop (sim/closed_loop.hpp): the sensor chain of Section 5.2 reads the
-/// plant, a controller (any JointController, float or double) computes its command, and the drive clips it
-/// to the eq. (4.1) bounds at the plant's actual joint speed (when SimOptions::actuator_limits is set).
+/// plant (the board's own code, pipeline::Sensing, in double), a controller (any JointController, float or
+/// double) computes its command, and the drive clips it to the eq. (4.1) bounds at the plant's actual joint
+/// speed (when SimOptions::actuator_limits is set).
 
 #include <algorithm>
 #include <cmath>
@@ -10,9 +11,25 @@
 #include "ismc/control/controller.hpp"
 #include "ismc/sim/actuator.hpp"
 #include "ismc/sim/closed_loop.hpp"
-#include "ismc/sim/sensors.hpp"
+#include "ismc/pipeline/sample_pipeline.hpp"
 
 namespace ismc {
+
+/// The board's sensor chain for the simulator's sensor options: a converter of adc_bits over
+/// [range_min, range_max] (a rounding of the true angles when quantize is set; no fault window), the speed
+/// measured or by difference, the optional low-pass and one-sample delay.
+template <int N> pipeline::Sensing<double, N> make_sensing(const SensorOptions<double, N>& o, double period_s) noexcept {
+  drive::AdcCalibration<double, N> cal;
+  for (int i = 0; i < N; ++i)
+    cal.joint[i] =
+        drive::linear_calibration<double>(o.range_min(i), o.range_max(i), o.adc_bits, o.range_min(i), o.range_max(i));
+  pipeline::Sensing<double, N> s(cal);
+  (void)s.configure(period_s, o.velocity_from_difference ? pipeline::SpeedMode::difference : pipeline::SpeedMode::measured,
+                    o.lowpass_cutoff_hz);
+  s.set_angle_quantization(o.quantize ? o.adc_bits : 0);
+  s.set_delay(o.delay_one_sample);
+  return s;
+}
 
 template <JointController C, int N = C::dof>
   requires(C::dof == N)
@@ -22,7 +39,7 @@ class LawStage final : public SampleStage<N> {
 
   /// The stage keeps references to all three: they must outlive it.
   LawStage(const Model<double, N>& plant_model, C& controller, const SimOptions<N>& opt)
-      : plant_(plant_model), ctrl_(controller), opt_(opt), sensors_(opt.sensors) {}
+      : plant_(plant_model), ctrl_(controller), opt_(opt), sensors_(make_sensing<N>(opt.sensors, opt.period_s)) {}
 
   void reset() noexcept override {
     ctrl_.reset();
@@ -32,7 +49,7 @@ class LawStage final : public SampleStage<N> {
 
   StageStatus step(long, double, const VecN<double, N>& q, const VecN<double, N>& qd, const JointSample<double, N>& ref,
                    StageOutput<N>& out) noexcept override {
-    sensors_.measure(q, qd, opt_.period_s, q_m_, qd_m_);
+    sensors_.from_angles(q, qd, q_m_, qd_m_);
     in_.q = q_m_.template cast<CS>();
     in_.qd = qd_m_.template cast<CS>();
     in_.q_des = ref.q.template cast<CS>();
@@ -70,7 +87,7 @@ class LawStage final : public SampleStage<N> {
   const Model<double, N>& plant_;
   C& ctrl_;
   const SimOptions<N>& opt_;
-  Sensors<double, N> sensors_;
+  pipeline::Sensing<double, N> sensors_;
   ControlInput<CS, N> in_;
   ControlOutput<CS, N> cout_;
   VecN<double, N> q_m_, qd_m_;

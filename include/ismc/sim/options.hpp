@@ -7,10 +7,22 @@
 #include <cmath>
 #include <limits>
 
+#include "ismc/core/types.hpp"
 #include "ismc/sim/actuator.hpp"
-#include "ismc/sim/sensors.hpp"
 
 namespace ismc {
+
+/// The sensor chain of the paper's board (Section 5.2) as the simulator's options; everything off by default
+/// (ideal measurement). It is run by the board's own code, pipeline::Sensing (sim/law_stage.hpp).
+template <typename S, int N> struct SensorOptions {
+  bool quantize = false;          ///< angles through an ADC of adc_bits over [range_min, range_max]
+  int adc_bits = 12;              ///< resolution (the LPC1768's ADC: 12 bits)
+  VecN<S, N> range_min = VecN<S, N>::Constant(S(-3.14159265358979323846));  ///< angle at count 0 (rad)
+  VecN<S, N> range_max = VecN<S, N>::Constant(S(3.14159265358979323846));   ///< angle at full scale (rad)
+  bool velocity_from_difference = false;  ///< qd = (q_k - q_{k-1}) / T from the measured angles
+  S lowpass_cutoff_hz = S(0);     ///< first-order low-pass on the speed (0 = off)
+  bool delay_one_sample = false;  ///< the controller sees the previous sample's measurement
+};
 
 enum class Integrator { rk4, dopri5 };
 
