@@ -17,12 +17,17 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include "output_helpers.hpp"
 #include <nlohmann/json.hpp>
 
 #include "ismc/core/errors.hpp"
 #include "ismc/io/staged_directory.hpp"
 
 namespace {
+
+using ismc::test::decode_base64;
+using ismc::test::leftovers;
 
 namespace fs = std::filesystem;
 
@@ -81,17 +86,6 @@ Proc run_ismc(const std::vector<std::string>& args, const fs::path& scratch,
   p.out = slurp(out);
   p.err = slurp(err);
   return p;
-}
-
-/// Folders beside `target` whose names start with target's name and ".tmp-" or ".old-".
-std::vector<fs::path> leftovers(const fs::path& target) {
-  std::vector<fs::path> v;
-  const std::string stem = target.filename().string();
-  for (const auto& e : fs::directory_iterator(target.parent_path())) {
-    const std::string n = e.path().filename().string();
-    if (n.rfind(stem + ".tmp-", 0) == 0 || n.rfind(stem + ".old-", 0) == 0) v.push_back(e.path());
-  }
-  return v;
 }
 
 // ---- Markdown tables and their CSVs ------------------------------------------------------------------------
@@ -317,28 +311,6 @@ void Table3IsWhatIsmcSimulateGives() {
     EXPECT_DOUBLE_EQ(std::stod(csv[static_cast<std::size_t>(k + 1)][3]), s.at("max_abs_torque")[1].get<double>());
     EXPECT_DOUBLE_EQ(std::stod(csv[static_cast<std::size_t>(k + 1)][5]), s.at("max_ee_error").get<double>());
   }
-}
-
-/// Standard base64 decoding, written here independently of the encoder under test.
-std::string decode_base64(const std::string& in) {
-  std::string out;
-  int val = 0, bits = -8;
-  for (const char c : in) {
-    int d = -1;
-    if (c >= 'A' && c <= 'Z') d = c - 'A';
-    else if (c >= 'a' && c <= 'z') d = c - 'a' + 26;
-    else if (c >= '0' && c <= '9') d = c - '0' + 52;
-    else if (c == '+') d = 62;
-    else if (c == '/') d = 63;
-    else break;
-    val = (val << 6) + d;
-    bits += 6;
-    if (bits >= 0) {
-      out.push_back(static_cast<char>((val >> bits) & 0xFF));
-      bits -= 8;
-    }
-  }
-  return out;
 }
 
 void HtmlEmbedsEveryFigure() {

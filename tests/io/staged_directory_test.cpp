@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "output_helpers.hpp"
+
 #include <unistd.h>
 
 #include <filesystem>
@@ -15,18 +17,9 @@
 
 namespace {
 
-namespace fs = std::filesystem;
+using ismc::test::leftovers;
 
-/// Folders beside `target` whose names start with target's name and ".tmp-" or ".old-".
-std::vector<fs::path> leftovers(const fs::path& target) {
-  std::vector<fs::path> v;
-  const std::string stem = target.filename().string();
-  for (const auto& e : fs::directory_iterator(target.parent_path())) {
-    const std::string n = e.path().filename().string();
-    if (n.rfind(stem + ".tmp-", 0) == 0 || n.rfind(stem + ".old-", 0) == 0) v.push_back(e.path());
-  }
-  return v;
-}
+namespace fs = std::filesystem;
 
 TEST(StagedDirectory, ReplacesOnlyItsOwnReportsAndCleansUp) {
   const fs::path base = fs::temp_directory_path() / ("ismc_staged_" + std::to_string(::getpid()));

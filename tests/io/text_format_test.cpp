@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "output_helpers.hpp"
+
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -11,27 +13,7 @@
 
 namespace {
 
-/// Standard base64 decoding, written here independently of the encoder under test.
-std::string decode_base64(const std::string& in) {
-  std::string out;
-  int val = 0, bits = -8;
-  for (const char c : in) {
-    int d = -1;
-    if (c >= 'A' && c <= 'Z') d = c - 'A';
-    else if (c >= 'a' && c <= 'z') d = c - 'a' + 26;
-    else if (c >= '0' && c <= '9') d = c - '0' + 52;
-    else if (c == '+') d = 62;
-    else if (c == '/') d = 63;
-    else break;
-    val = (val << 6) + d;
-    bits += 6;
-    if (bits >= 0) {
-      out.push_back(static_cast<char>((val >> bits) & 0xFF));
-      bits -= 8;
-    }
-  }
-  return out;
-}
+using ismc::test::decode_base64;
 
 TEST(TextFormatBase64, Rfc4648TestVectors) {
   using ismc::report::base64_encode;
