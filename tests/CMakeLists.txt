@@ -32,3 +32,11 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME Architecture.Layers
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-layers --dot
                  ${PROJECT_SOURCE_DIR}/docs/architecture/layers.dot)
+
+# The firmware build's MCU-safe include check refuses a host-only header (the firmware project's own test,
+# firmware/cmake/mcu_safe_probe.cpp), run here so that `make test` covers it. The firmware tree is the one
+# `make firmware` builds beside the Release tree.
+add_test(NAME Firmware.McuSafeCheckRejectsHostHeaders
+         COMMAND sh -c "for d in '${CMAKE_BINARY_DIR}/firmware' '${PROJECT_SOURCE_DIR}/build/firmware'; do \
+if [ -f \"$d/CTestTestfile.cmake\" ]; then exec ctest --test-dir \"$d\" -R mcu_safe --output-on-failure; fi; done; \
+echo 'no firmware build (make firmware)'; exit 1")
