@@ -46,6 +46,12 @@ target_compile_options(ismc_host PRIVATE ${ISMC_WARNINGS})
 # The double dynamics and kinematics kernels are compiled once, in the library (src/dynamics/instantiate.cpp);
 # everything that links it calls them instead of compiling them again.
 target_compile_definitions(ismc_host PUBLIC ISMC_EXTERN_TEMPLATES=1)
+# The sanitizer tree is compiled at -O1 (Makefile, ASAN_CXX_FLAGS); the three files where closed-loop runs spend
+# their time keep -O2 there, so that the tests that run whole reports under the sanitizers stay short.
+if(ISMC_SANITIZE)
+  set_source_files_properties(src/sim/closed_loop.cpp src/dynamics/instantiate.cpp src/run/run_scenario.cpp
+                              PROPERTIES COMPILE_OPTIONS -O2)
+endif()
 
 file(GLOB ISMC_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/ismc/*.cpp)
 add_executable(ismc ${ISMC_APP_SOURCES})

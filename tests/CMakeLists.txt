@@ -22,7 +22,7 @@ foreach(dir ${ISMC_TEST_DIRS})
   target_link_libraries(test_${name} PRIVATE ismc_host GTest::gtest GTest::gtest_main ${orocos_kdl_LIBRARIES})
   target_compile_options(test_${name} PRIVATE ${ISMC_WARNINGS})
   target_compile_definitions(test_${name} PRIVATE
-    ISMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ISMC_BINARY="$<TARGET_FILE:ismc>")
+    ISMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ISMC_BINARY="$<TARGET_FILE:ismc>" ISMC_SANITIZED=$<BOOL:${ISMC_SANITIZE}>)
   add_dependencies(test_${name} ismc)
   gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()

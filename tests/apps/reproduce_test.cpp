@@ -383,6 +383,9 @@ void edit_file(const fs::path& file, const std::string& from, const std::string&
 TEST(ReproduceReport, TheTextStatesWhatTheEditedExamplesRan) {
   // Another lambda for the two-link ISMC, and another end point B and motion time for the 6R point-to-point
   // run: the report must print the new values (and the paper's beside them), not the shipped ones.
+  // A whole second report takes five minutes under the sanitizers; their check of the same code is
+  // FullRunWritesAConsistentReport, so this test of the text runs in the Release tree only.
+  if (ISMC_SANITIZED) GTEST_SKIP() << "the report's text is checked in the Release tree";
   const fs::path base = fs::temp_directory_path() / ("ismc_reproduce_edit_" + std::to_string(::getpid()));
   fs::remove_all(base);
   const fs::path examples = base / "examples";
