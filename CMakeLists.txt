@@ -43,13 +43,14 @@ add_library(ismc_host STATIC ${ISMC_HOST_SOURCES})
 target_link_libraries(ismc_host PUBLIC ismc_core yaml-cpp nlohmann_json::nlohmann_json fmt::fmt)
 target_link_libraries(ismc_host PRIVATE TBB::tbb)  # the host's thread pool (run/parallel.hpp)
 target_compile_options(ismc_host PRIVATE ${ISMC_WARNINGS})
-# The double dynamics and kinematics kernels are compiled once, in the library (src/dynamics/instantiate.cpp);
-# everything that links it calls them instead of compiling them again.
+# The double dynamics and kinematics kernels are compiled once, in the library (src/dynamics/kernels_<N>.cpp,
+# one joint count per file); everything that links it calls them instead of compiling them again.
 target_compile_definitions(ismc_host PUBLIC ISMC_EXTERN_TEMPLATES=1)
-# The sanitizer tree is compiled at -O1 (Makefile, ASAN_CXX_FLAGS); the three files where closed-loop runs spend
-# their time keep -O2 there, so that the tests that run whole reports under the sanitizers stay short.
+# The sanitizer tree is compiled at -O1 (Makefile, ASAN_CXX_FLAGS); the files where closed-loop runs spend their
+# time keep -O2 there.
 if(ISMC_SANITIZE)
-  set_source_files_properties(src/sim/closed_loop.cpp src/dynamics/instantiate.cpp src/run/run_scenario.cpp
+  file(GLOB ISMC_KERNEL_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/dynamics/kernels_*.cpp)
+  set_source_files_properties(src/sim/closed_loop.cpp src/run/run_scenario.cpp ${ISMC_KERNEL_SOURCES}
                               PROPERTIES COMPILE_OPTIONS -O2)
 endif()
 

@@ -54,7 +54,7 @@ const Pose<S>& forward_kinematics(const Model<S, N>& model, Data<S, N>& data, co
 }  // namespace ismc
 
 // On the host, the double kernels of 1 to 7 joints are compiled once, in the library
-// (src/dynamics/instantiate.cpp), not in every file that calls them (build time, docs/PERFORMANCE.md).
+// (src/dynamics/kernels_<N>.cpp), not in every file that calls them (build time, docs/PERFORMANCE.md).
 #if defined(ISMC_EXTERN_TEMPLATES)
 namespace ismc {
 #define ISMC_EXTERN_FORWARD_KINEMATICS(N) \

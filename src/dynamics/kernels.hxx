@@ -1,6 +1,12 @@
-// The double kernels of 1 to 7 joints, compiled once for the host (the extern template declarations at the
-// end of each kernel's header keep every other file from compiling them again). The firmware, which runs
-// float, instantiates and inlines its own.
+// The double kernels of one joint count, compiled once for the host (the extern template declarations at the
+// end of each kernel's header keep every other file from compiling them again); src/dynamics/kernels_<N>.cpp
+// instantiate them for N = 1..7, one joint count per file: in one file for all seven, GCC's inlining budget for
+// the file runs out and the kernels come out up to 45 % slower (bench_dynamics, fkjac). The firmware, which
+// runs float, instantiates and inlines its own. These files see the kernels without the extern declarations, so
+// that each instantiated kernel inlines the ones it calls (jacobian its forward kinematics, forward dynamics its
+// Newton-Euler and inertia passes) as a file that instantiates them implicitly does.
+#pragma once
+#undef ISMC_EXTERN_TEMPLATES
 #include "ismc/dynamics/bias.hpp"
 #include "ismc/dynamics/forward_dynamics.hpp"
 #include "ismc/dynamics/mass_matrix.hpp"
@@ -26,13 +32,5 @@ namespace ismc {
                                                              const VecN<double, N>&) noexcept;                    \
   template const Mat6N<double, N>& jacobian<double, N>(const Model<double, N>&, Data<double, N>&,                 \
                                                        const VecN<double, N>&) noexcept;
-ISMC_INSTANTIATE_KERNELS(1)
-ISMC_INSTANTIATE_KERNELS(2)
-ISMC_INSTANTIATE_KERNELS(3)
-ISMC_INSTANTIATE_KERNELS(4)
-ISMC_INSTANTIATE_KERNELS(5)
-ISMC_INSTANTIATE_KERNELS(6)
-ISMC_INSTANTIATE_KERNELS(7)
-#undef ISMC_INSTANTIATE_KERNELS
 
 }  // namespace ismc
