@@ -42,6 +42,16 @@ file(GLOB_RECURSE ISMC_HOST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 add_library(ismc_host STATIC ${ISMC_HOST_SOURCES})
 target_link_libraries(ismc_host PUBLIC ismc_core yaml-cpp nlohmann_json::nlohmann_json fmt::fmt)
 target_link_libraries(ismc_host PRIVATE TBB::tbb)  # the host's thread pool (run/parallel.hpp)
+# MPI (optional): `ismc sweep` over several ranks (campaign/sweep.hpp). Without it a sweep runs on one process.
+set(MPI_CXX_SKIP_MPICXX ON)  # the C interface only, not the deprecated C++ bindings
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND)
+  target_link_libraries(ismc_host PRIVATE MPI::MPI_CXX)
+  set_source_files_properties(src/campaign/mpi_session.cpp PROPERTIES COMPILE_DEFINITIONS ISMC_HAVE_MPI=1)
+else()
+  set_source_files_properties(src/campaign/mpi_session.cpp PROPERTIES COMPILE_DEFINITIONS ISMC_HAVE_MPI=0)
+endif()
+set(ISMC_HAVE_MPI ${MPI_CXX_FOUND})
 target_compile_options(ismc_host PRIVATE ${ISMC_WARNINGS})
 # The double dynamics and kinematics kernels are compiled once, in the library (src/dynamics/kernels_<N>.cpp,
 # one joint count per file); everything that links it calls them instead of compiling them again.

@@ -40,3 +40,18 @@ add_test(NAME Firmware.McuSafeCheckRejectsHostHeaders
          COMMAND sh -c "for d in '${CMAKE_BINARY_DIR}/firmware' '${PROJECT_SOURCE_DIR}/build/firmware'; do \
 if [ -f \"$d/CTestTestfile.cmake\" ]; then exec ctest --test-dir \"$d\" -R mcu_safe --output-on-failure; fi; done; \
 echo 'no firmware build (make firmware)'; exit 1")
+
+# `ismc sweep` from the command line: an interrupted sweep resumes to the same runs.csv, and (with MPI, in the
+# Release tree: Open MPI's own allocations are not this project's to sanitize) 2 ranks write the 2-thread
+# run's runs.csv.
+add_test(NAME SweepCli.InterruptedSweepResumesToTheSameRunsCsv
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/campaign/sweep_cli_check.py
+                 --ismc $<TARGET_FILE:ismc> --source ${PROJECT_SOURCE_DIR} interrupted)
+if(ISMC_HAVE_MPI AND NOT ISMC_SANITIZE)
+  find_program(ISMC_MPIEXEC NAMES mpiexec mpirun HINTS ${MPIEXEC_EXECUTABLE})
+  if(ISMC_MPIEXEC)
+    add_test(NAME SweepCli.TwoMpiRanksWriteTheThreadRunsRunsCsv
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/campaign/sweep_cli_check.py
+                     --ismc $<TARGET_FILE:ismc> --source ${PROJECT_SOURCE_DIR} --mpiexec ${ISMC_MPIEXEC} mpi)
+  endif()
+endif()

@@ -10,6 +10,7 @@ void register_ik(CLI::App& app);
 void register_simulate(CLI::App& app);
 void register_compare(CLI::App& app);
 void register_dlcc(CLI::App& app);
+void register_sweep(CLI::App& app);
 void register_reproduce(CLI::App& app);
 void register_pil(CLI::App& app);
 

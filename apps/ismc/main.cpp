@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   ismc::app::register_simulate(app);
   ismc::app::register_compare(app);
   ismc::app::register_dlcc(app);
+  ismc::app::register_sweep(app);
   ismc::app::register_reproduce(app);
   ismc::app::register_pil(app);
   try {

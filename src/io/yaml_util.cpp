@@ -167,6 +167,23 @@ std::optional<Field> Field::get(std::string_view key) const {
   return std::nullopt;
 }
 
+std::vector<std::pair<std::string, Field>> Field::members(std::string_view what_for) const {
+  if (!is_map()) fail(what_for);
+  std::vector<std::pair<std::string, Field>> out;
+  for (const auto& kv : node_) {
+    const YAML::Node key = kv.first;
+    if (!key.IsScalar()) {
+      const Field k(key, source_, path_, line_of(key, line_));
+      k.fail("keys that are names", "a key that is " + k.describe());
+    }
+    Field f = member(key, kv.second);
+    for (const auto& [k, _] : out)
+      if (k == key.Scalar()) f.fail("each key once", fmt::format("'{}' a second time", k));
+    out.emplace_back(key.Scalar(), std::move(f));
+  }
+  return out;
+}
+
 Field Field::required(std::string_view key) const {
   if (auto f = get(key)) return *f;
   const std::string p = path_.empty() ? std::string(key) : path_ + "." + std::string(key);

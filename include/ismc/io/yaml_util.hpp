@@ -16,6 +16,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -69,6 +70,9 @@ class Field {
   std::optional<Field> get(std::string_view key) const;
   /// The member of that key; refuses a missing one at this mapping's line.
   Field required(std::string_view key) const;
+  /// Every member of a mapping in the file's order, as (key, value); refuses a non-mapping, a key that is
+  /// not a name and a repeated key.
+  std::vector<std::pair<std::string, Field>> members(std::string_view what_for = "a mapping") const;
   /// At most one of `keys` (e.g. alpha, alpha_deg); refuses two given together at the second one's line.
   /// If required, refuses none given.
   std::optional<Field> one_of(std::initializer_list<std::string_view> keys, bool required) const;
