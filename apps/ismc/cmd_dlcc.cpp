@@ -81,6 +81,8 @@ nlohmann::json trial_json(const DlccTrial& t) {
   j["phase"] = t.phase;
   j["status"] = t.status;
   j["window"] = {num(t.window_start_s), t.window_end_s};
+  j["start_ee_error"] = num(t.start_ee_error_m);
+  j["bound_touched"] = t.bound_touched;
   j["final_ee_error"] = num(t.final_ee_error_m);
   j["max_path_error"] = num(t.max_path_error_m);
   j["max_path_error_time"] = t.max_path_error_time_s;
@@ -110,8 +112,10 @@ nlohmann::json result_json(const DlccResult& r, const DlccOptions& o) {
   j["dlcc_kg"] = r.dlcc_kg;
   j["criterion"] = to_string(r.criterion);
   j["bound"] = r.bound_m;
-  j["window"] = {r.window_start_s, r.window_end_s};
+  j["window"] = {num(r.window_start_s), r.window_end_s};
   j["from_path_start"] = r.from_path_start;
+  j["motion_end"] = r.motion_end_s;
+  j["runs_at_bound"] = r.runs_at_bound;
   j["first_fail_kg"] = num(r.first_fail_kg);
   j["bracketed"] = r.bracketed;
   j["zero_payload_fails"] = r.zero_payload_fails;
@@ -134,7 +138,7 @@ nlohmann::json result_json(const DlccResult& r, const DlccOptions& o) {
   j["max"] = o.max_kg;
   j["threads"] = r.threads;
   j["wall_time"] = r.wall_time_s;
-  j["units"] = {{"dlcc_kg", "kg"}, {"bound", "m"}, {"window", "s"}, {"time", "s"}, {"final_ee_error", "m"},
+  j["units"] = {{"dlcc_kg", "kg"}, {"bound", "m"}, {"window", "s"}, {"motion_end", "s"}, {"time", "s"}, {"start_ee_error", "m"}, {"final_ee_error", "m"},
                 {"max_path_error", "m"}, {"max_abs_torque", "N m"}};
   nlohmann::json tried = nlohmann::json::array();
   for (const DlccTrial& t : r.tried) tried.push_back(trial_json(t));
@@ -146,18 +150,19 @@ std::string csv_header(int n) {
   std::string h =
       "controller,search,mass_kg,pass,phase,status,window_start_s,window_end_s,final_ee_error_m,max_path_error_m,"
       "max_path_error_time_s,first_bound_joint,first_bound_time_s,first_bound,most_saturated_joint,"
-      "most_saturated_fraction,constraint,joint,time_s";
+      "most_saturated_fraction,constraint,joint,time_s,start_ee_error_m,bound_touched";
   for (int i = 1; i <= n; ++i) h += fmt::format(",max_abs_torque{}", i);
   return h + "\n";
 }
 
 void csv_rows(std::string& out, const std::string& law, const char* search, const DlccResult& r) {
   for (const DlccTrial& t : r.tried) {
-    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", law, search, t.mass_kg,
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", law, search, t.mass_kg,
                        t.pass ? 1 : 0, t.phase, t.status, t.window_start_s, t.window_end_s, t.final_ee_error_m,
                        t.max_path_error_m, t.max_path_error_time_s, t.first_bound_joint, t.first_bound_time_s,
                        t.first_bound_joint > 0 ? (t.first_bound_upper ? "upper" : "lower") : "",
-                       t.most_saturated_joint, t.most_saturated_fraction, to_string(t.constraint), t.joint, t.time_s);
+                       t.most_saturated_joint, t.most_saturated_fraction, to_string(t.constraint), t.joint, t.time_s,
+                       t.start_ee_error_m, t.bound_touched ? 1 : 0);
     for (Eigen::Index i = 0; i < t.max_abs_torque.size(); ++i) out += fmt::format(",{}", t.max_abs_torque(i));
     out += '\n';
   }
@@ -192,38 +197,39 @@ class Progress {
   std::mutex mutex_;
 };
 
-/// One search and, when the tracking criterion over the whole window already fails without payload (the
-/// start-up transient off the path), the search again from the path start, reported beside it.
+/// One search.
 struct Search {
   DlccResult main;
-  std::optional<DlccResult> on_path;
-  DlccOptions on_path_options;
 };
 
 Search search(const Scenario& sc, const DlccOptions& o, const std::string& label) {
   Search s;
-  {
-    Progress p(label);
-    s.main = find_dlcc(sc, o, p.fn());
-  }
-  if (o.criterion == DlccCriterion::tracking && !o.from_path_start && s.main.zero_payload_fails) {
-    s.on_path_options = o;
-    s.on_path_options.from_path_start = true;
-    Progress p(label + ", from the path start");
-    s.on_path = find_dlcc(sc, s.on_path_options, p.fn());
-  }
+  Progress p(label);
+  s.main = find_dlcc(sc, o, p.fn());
   return s;
+}
+
+/// What a tracking search that fails without payload says about the start (the reading is reported as it
+/// is, not replaced by another criterion).
+std::string zero_payload_note(const DlccResult& r) {
+  const DlccTrial& b = r.binding;
+  std::string why = to_string(b.constraint);
+  if (b.joint > 0) why += fmt::format(" joint {}", b.joint);
+  if (!b.bound.empty() && b.constraint == DlccConstraint::torque_bound) why += " " + b.bound;
+  if (b.constraint != DlccConstraint::off_path) why += fmt::format(" at t = {:.3f} s", b.time_s);
+  return fmt::format(
+      "without payload the tracking criterion already fails ({}); the tool starts {:.3f} m from the path{}. The "
+      "eq. (4.1) torque bounds are judged from t = 0, so no payload passes from this start; a start on the path "
+      "(no trajectory.initial_q: the arm starts at the reference's first sample) measures the capacity on the path",
+      why, b.start_ee_error_m,
+      b.start_ee_error_m > r.bound_m ? fmt::format(", outside the {:g} mm bound", r.bound_m * 1e3) : std::string());
 }
 
 nlohmann::json search_json(const Search& s, const DlccOptions& o) {
   nlohmann::json j = result_json(s.main, o);
-  if (s.on_path) {
-    j["note"] = "without payload the tracking criterion already fails over the whole window; from_path_start_result "
-                "evaluates each run from the first sample at which its tool is within the bound of the path";
-    j["from_path_start_result"] = result_json(*s.on_path, s.on_path_options);
-  } else {
-    j["from_path_start_result"] = nullptr;
-  }
+  j["note"] = s.main.criterion == DlccCriterion::tracking && s.main.zero_payload_fails
+                  ? nlohmann::json(zero_payload_note(s.main))
+                  : nlohmann::json(nullptr);
   return j;
 }
 
@@ -252,13 +258,11 @@ std::string binding_text(const DlccResult& r) {
 
 std::string compare_table(const std::vector<std::string>& laws, const std::vector<Search>& rows) {
   std::string out = fmt::format("{:<8} {:>10} {:>10}  {:<44} {:>5}  {}\n", "law", "dlcc [kg]", "fail [kg]",
-                                "binding", "runs", "from path start [kg]");
+                                "binding", "runs", "runs at a motor bound");
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const DlccResult& r = rows[i].main;
     const std::string fail = r.bracketed ? fmt::format("{:.4f}", r.first_fail_kg) : std::string("-");
-    std::string on = "-";
-    if (rows[i].on_path)
-      on = fmt::format("{:.4f} ({})", rows[i].on_path->dlcc_kg, binding_text(*rows[i].on_path));
+    const std::string on = fmt::format("{} of {}", r.runs_at_bound, r.iterations);
     out += fmt::format("{:<8} {:>10.4f} {:>10}  {:<44} {:>5}  {}{}\n", laws[i], r.dlcc_kg, fail, binding_text(r),
                        r.iterations, on, r.non_monotonic ? "  NON-MONOTONIC" : "");
   }
@@ -323,7 +327,6 @@ void run_dlcc(const DlccArgs& a) {
     j["payload"] = {{"plant", "varied"}, {"nominal", sc.nominal_payload.mass}};
     j.update(search_json(s, o));
     csv_rows(csv, name, "main", s.main);
-    if (s.on_path) csv_rows(csv, name, "from_path_start", *s.on_path);
     warn(name, s.main);
   } else {
     std::vector<std::string> names;
@@ -340,7 +343,6 @@ void run_dlcc(const DlccArgs& a) {
       row["params_from_scenario"] = kept;
       list.push_back(std::move(row));
       csv_rows(csv, name, "main", rows.back().main);
-      if (rows.back().on_path) csv_rows(csv, name, "from_path_start", *rows.back().on_path);
       warn(name, rows.back().main);
     }
     j["scenario"] = sc.name;
@@ -348,7 +350,7 @@ void run_dlcc(const DlccArgs& a) {
     j["scenario_controller"] = to_string(sc.controller);
     j["criterion"] = to_string(o.criterion);
     j["bound"] = o.bound_m;
-    j["window"] = {o.window_start_s, std::min(o.window_end_s, run_end)};
+    j["window"] = {o.window_start_s, std::min(o.window_end_s, run_end)};  // as asked; each row has its own
     j["from_path_start"] = o.from_path_start;
     j["compare"] = std::move(list);
     const std::string table = compare_table(names, rows);
@@ -381,7 +383,8 @@ void register_dlcc(CLI::App& app) {
   cmd->add_option("--threads", a->threads, "worker threads (0: one per hardware thread)")->capture_default_str();
   cmd->add_option("--window", a->window, "START,END in seconds: the span over which the criterion is evaluated");
   cmd->add_flag("--from-path-start", a->from_path_start,
-                "tracking: evaluate each run from the first sample at which its tool is within the bound of the path");
+                "tracking: open the path-error window at the zero-payload run's first sample within the bound of the "
+                "path (fixed before the search, the same for every payload; torque bounds still count from t = 0)");
   cmd->add_option("--out", a->out, "write DIR/dlcc.json and DIR/tried.csv");
   cmd->add_option("--set", a->sets, "override a scenario value before validation, e.g. sim.duration=3 (repeatable)")
       ->allow_extra_args(false);

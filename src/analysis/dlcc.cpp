@@ -11,6 +11,8 @@
 #include <mutex>
 #include <optional>
 #include <string_view>
+#include <type_traits>
+#include <variant>
 
 #include <fmt/format.h>
 
@@ -142,46 +144,31 @@ DlccTrial& stopped(DlccTrial& t, const ScenarioResult& r) {
   return t;
 }
 
-/// Tracking from the path start: opens the window at the first sample within the bound of the path. False
-/// (and t judged: off_path, or run_stopped) if the tool never gets there.
-bool open_at_path(const ScenarioResult& r, const Criteria& crit, const DlccOptions& o, double T, WindowSamples& w,
-                  DlccTrial& t) {
-  long k = w.k0;
-  double closest = kInf;
-  while (k <= w.k1 && !(crit.ee_error[static_cast<std::size_t>(k)] <= o.bound_m)) {
-    closest = std::min(closest, crit.ee_error[static_cast<std::size_t>(k)]);
-    ++k;
+/// The first sample in [k0, k_last] at which the tool is within the bound of the path; -1 if none. closest
+/// receives the smallest error over the samples looked at.
+long path_entry(const Criteria& crit, double bound_m, long k0, long k_last, double& closest) {
+  closest = kInf;
+  for (long k = k0; k <= k_last; ++k) {
+    const double e = crit.ee_error[static_cast<std::size_t>(k)];
+    if (e <= bound_m) return k;
+    if (std::isfinite(e)) closest = std::min(closest, e);
   }
-  if (k > w.k1) {
-    t.window_start_s = std::numeric_limits<double>::quiet_NaN();  // never opened
-    if (!r.ok) {
-      stopped(t, r);
-      return false;
-    }
-    t.constraint = DlccConstraint::off_path;
-    t.time_s = t.window_end_s;
-    t.value = closest;
-    t.limit = o.bound_m;
-    return false;
-  }
-  w.k0 = k;
-  t.window_start_s = static_cast<double>(w.k0) * T;
-  return true;
+  return -1;
 }
 
-/// First violations inside the window, for the tracking verdict.
+/// First violations, for the tracking verdict: the path error inside the path window, a command at a bound
+/// from t = 0.
 struct WindowEvents {
   long first_path_k = -1, first_bound_k = -1;
 };
 
-/// Statistics of the window over the samples the run reached: the largest path error, the first sample
-/// beyond the bound, the first and the most frequent eq. (4.1) bound touch, the final error.
+/// Statistics of a run over the samples it reached: inside the path window (k0 .. k1) the largest path error
+/// and the first sample beyond the bound; from t = 0 to the window's end (0 .. k1) the first and the most
+/// frequent eq. (4.1) bound touch; the final error.
 WindowEvents window_statistics(const Criteria& crit, int n, const DlccOptions& o, double T, const WindowSamples& w,
                                DlccTrial& t) {
   const auto bound_at = [&](long k, int j) { return crit.bound[static_cast<std::size_t>(k * n + j)]; };
   WindowEvents ev;
-  std::vector<long> at_bound(static_cast<std::size_t>(n), 0), at_upper(static_cast<std::size_t>(n), 0);
-  int first_bound_j = -1;
   for (long k = w.k0; k <= w.k1; ++k) {
     const double raw = crit.ee_error[static_cast<std::size_t>(k)];
     const double e = std::isfinite(raw) ? raw : kInf;
@@ -190,6 +177,10 @@ WindowEvents window_statistics(const Criteria& crit, int n, const DlccOptions& o
       t.max_path_error_time_s = static_cast<double>(k) * T;
     }
     if (ev.first_path_k < 0 && !(e <= o.bound_m)) ev.first_path_k = k;
+  }
+  std::vector<long> at_bound(static_cast<std::size_t>(n), 0), at_upper(static_cast<std::size_t>(n), 0);
+  int first_bound_j = -1;
+  for (long k = 0; k <= w.k1; ++k) {
     for (int j = 0; j < n; ++j) {
       const signed char b = bound_at(k, j);
       if (b == 0) continue;
@@ -202,20 +193,22 @@ WindowEvents window_statistics(const Criteria& crit, int n, const DlccOptions& o
     }
   }
   if (ev.first_bound_k >= 0) {
+    t.bound_touched = true;
     t.first_bound_joint = first_bound_j + 1;
     t.first_bound_time_s = static_cast<double>(ev.first_bound_k) * T;
     t.first_bound_upper = bound_at(ev.first_bound_k, first_bound_j) > 0;
   }
-  const long window_samples = std::max(1L, w.k1 - w.k0 + 1);
+  const long samples = std::max(1L, w.k1 + 1);
   for (int j = 0; j < n; ++j) {
     const long c = at_bound[static_cast<std::size_t>(j)];
     if (c > 0 && (t.most_saturated_joint == 0 || c > at_bound[static_cast<std::size_t>(t.most_saturated_joint - 1)])) {
       t.most_saturated_joint = j + 1;
-      t.most_saturated_fraction = static_cast<double>(c) / static_cast<double>(window_samples);
+      t.most_saturated_fraction = static_cast<double>(c) / static_cast<double>(samples);
       t.most_saturated_upper = 2 * at_upper[static_cast<std::size_t>(j)] > c;
     }
   }
   if (w.k1 >= 0 && w.k1 >= w.k0) t.final_ee_error_m = crit.ee_error[static_cast<std::size_t>(w.k1)];
+  if (!crit.ee_error.empty()) t.start_ee_error_m = crit.ee_error.front();
   return ev;
 }
 
@@ -263,7 +256,8 @@ DlccTrial& judge_ptp(const ScenarioResult& r, const Criteria& crit, const DlccOp
   return t;
 }
 
-/// Applies the criterion to a finished run (its per-sample criteria).
+/// Applies the criterion to a finished run (its per-sample criteria), the path window opening at
+/// o.window_start_s as given.
 DlccTrial judge(const Scenario& sc, const ScenarioResult& r, const Criteria& crit, double mass, const DlccOptions& o) {
   DlccTrial t;
   t.mass_kg = mass;
@@ -281,10 +275,8 @@ DlccTrial judge(const Scenario& sc, const ScenarioResult& r, const Criteria& cri
   w.k1 = std::min(w.k_end, w.recorded - 1);                 // last one the run reached
   t.window_start_s = static_cast<double>(w.k0) * T;
   t.window_end_s = static_cast<double>(w.k_end) * T;
-  const bool tracking = o.criterion == DlccCriterion::tracking;
-  if (tracking && o.from_path_start && !open_at_path(r, crit, o, T, w, t)) return t;
   const WindowEvents ev = window_statistics(crit, sc.dof(), o, T, w, t);
-  return tracking ? judge_tracking(r, crit, o, T, w, ev, t) : judge_ptp(r, crit, o, w, t);
+  return o.criterion == DlccCriterion::tracking ? judge_tracking(r, crit, o, T, w, ev, t) : judge_ptp(r, crit, o, w, t);
 }
 
 /// What one worker of a search owns: its copy of the scenario (only the plant's payload mass changes), the
@@ -452,8 +444,27 @@ DlccResult search_dlcc(const DlccOptions& o, const DlccEvaluator& evaluate, cons
   std::stable_sort(res.tried.begin(), res.tried.end(),
                    [](const DlccTrial& a, const DlccTrial& b) { return a.mass_kg < b.mass_kg; });
   res.iterations = pool.runs();
+  res.runs_at_bound = static_cast<int>(
+      std::count_if(res.tried.begin(), res.tried.end(), [](const DlccTrial& t) { return t.bound_touched; }));
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return res;
+}
+
+double reference_motion_end_s(const Scenario& sc) {
+  double end = 0.0;
+  std::visit(
+      [&](const auto& table) {
+        if constexpr (!std::is_same_v<std::decay_t<decltype(table)>, std::monostate>) {
+          const auto& rows = table.rows();
+          for (std::size_t k = rows.size(); k-- > 1;)
+            if (rows[k].p_desired != rows[k - 1].p_desired) {
+              end = rows[k].t;
+              return;
+            }
+        }
+      },
+      sc.reference.table);
+  return end;
 }
 
 DlccResult find_dlcc(const Scenario& scenario, const DlccOptions& o, const DlccProgressFn& progress) {
@@ -463,14 +474,75 @@ DlccResult find_dlcc(const Scenario& scenario, const DlccOptions& o, const DlccP
   if (!(we > ws))
     throw InputError(ErrorKind::usage,
                      fmt::format("window: expected a start before the end of the run ({} s), found {} s", we, ws));
+  const bool tracking = o.criterion == DlccCriterion::tracking;
+  const double motion_end = reference_motion_end_s(scenario);
+  const double T = scenario.period_s;
+  if (tracking && ws > motion_end + 1e-9)
+    throw InputError(ErrorKind::usage,
+                     fmt::format("window: the tracking criterion's path window must open at or before the end of the "
+                                 "reference's motion ({} s), found a start at {} s",
+                                 motion_end, ws));
+  DlccOptions fixed = o;
+  int entry_runs = 0;
+  if (tracking && o.from_path_start) {
+    // The path window's opening, fixed once before the search: the zero-payload run's first sample within the
+    // bound of the path, at or after the start asked for, and not after the reference's motion ends.
+    Worker w0{scenario, {}, {}};
+    w0.scenario.robot.payload.mass = 0.0;
+    const ScenarioResult r0 = run_scenario(w0.scenario, &w0.trace);
+    criteria_of(w0.scenario, w0.trace, w0.criteria);
+    entry_runs = 1;
+    const long k0 = static_cast<long>(std::ceil(ws / T - 1e-9));
+    const long k_motion = static_cast<long>(std::floor(motion_end / T + 1e-9));
+    const long k_end = static_cast<long>(std::floor(we / T + 1e-9));
+    const long k_last = std::min({k_motion, k_end, static_cast<long>(w0.criteria.ee_error.size()) - 1});
+    double closest = kInf;
+    const long k = path_entry(w0.criteria, o.bound_m, k0, k_last, closest);
+    if (k < 0) {
+      // No window can open: the search ends at 0 kg with that run as its binding.
+      DlccTrial t = judge(w0.scenario, r0, w0.criteria, 0.0, o);
+      t.phase = "entry";
+      t.pass = false;
+      t.window_start_s = std::numeric_limits<double>::quiet_NaN();
+      t.bound.clear();
+      t.joint = 0;
+      if (!r0.ok && static_cast<long>(w0.criteria.ee_error.size()) - 1 < k_motion) {
+        stopped(t, r0);
+      } else {
+        t.constraint = DlccConstraint::off_path;
+        t.time_s = motion_end;
+        t.value = closest;
+        t.limit = o.bound_m;
+      }
+      DlccResult res;
+      res.criterion = o.criterion;
+      res.bound_m = o.bound_m;
+      res.window_start_s = std::numeric_limits<double>::quiet_NaN();
+      res.window_end_s = we;
+      res.from_path_start = true;
+      res.motion_end_s = motion_end;
+      res.bracketed = true;
+      res.zero_payload_fails = true;
+      res.binding = t;
+      res.iterations = 1;
+      res.runs_at_bound = t.bound_touched ? 1 : 0;
+      res.threads = thread_count(o);
+      res.tried.push_back(std::move(t));
+      return res;
+    }
+    fixed.window_start_s = static_cast<double>(k) * T;
+  }
   // One scenario copy per worker: run_scenario builds its own model, controller and data from it.
   std::vector<Worker> copies(static_cast<std::size_t>(thread_count(o)), Worker{scenario, {}, {}});
   const DlccEvaluator evaluate = [&](int worker, double mass) {
-    return evaluate_owned(copies[static_cast<std::size_t>(worker)], mass, o);
+    return evaluate_owned(copies[static_cast<std::size_t>(worker)], mass, fixed);
   };
-  DlccResult res = search_dlcc(o, evaluate, progress);
-  res.window_start_s = ws;
+  DlccResult res = search_dlcc(fixed, evaluate, progress);
+  res.window_start_s = tracking ? fixed.window_start_s : ws;
   res.window_end_s = we;
+  res.from_path_start = o.from_path_start;
+  res.motion_end_s = motion_end;
+  res.iterations += entry_runs;
   return res;
 }
 

@@ -5,8 +5,12 @@
 // - through the programs: `ismc dlcc` writes its files, and the payloads just below and just above the capacity
 //   pass and fail when re-run through `ismc simulate` (its summary.json and its trajectory.csv, the eq. (4.1)
 //   bounds recomputed from the CSV's own joint speeds);
-// - the window from the path start against the first sample of the CSV within the bound;
-// - refused arguments.
+// - the tracking criterion re-evaluated from trajectory.csv over the reported window (torque bounds from t = 0,
+//   path error from the window's start): the shipped iust6r_track_on_path passes 3 % below its DLCC and fails
+//   3 % above it, and the window's start is the same for every payload;
+// - from an off-path start: the zero-payload reading, and the path window opened at the zero-payload run's
+//   first sample within the bound (the same for every payload), or never (off_path);
+// - refused arguments (a tracking window that would open after the motion ends among them).
 #include "ismc/analysis/dlcc.hpp"
 #include "ismc/io/scenario.hpp"
 
@@ -380,6 +384,40 @@ bool tracking_passes(const Csv& c, double bound, std::size_t from) {
   return true;
 }
 
+/// Motor lines of eq. (4.1) per joint: u_s and w_nl, read from the scenario's model.
+struct Motors {
+  std::vector<double> stall, no_load;
+};
+
+Motors motors_of(const Scenario& sc) {
+  Motors m;
+  for (const auto& l : sc.robot.links) {
+    m.stall.push_back(l.stall_torque);
+    m.no_load.push_back(l.no_load_speed);
+  }
+  return m;
+}
+
+/// The tracking criterion from a trajectory.csv, written here independently of the library: every command
+/// strictly inside u_s - (u_s / w_nl) qd and -u_s - (u_s / w_nl) qd at its row's joint speed for the rows with
+/// t <= t1 (from t = 0), and the path error within the bound for the rows with t0 <= t <= t1.
+bool tracking_passes_over(const Csv& c, const Motors& m, double bound, double t0, double t1) {
+  const std::vector<double> e = path_errors(c);
+  const std::size_t tc = c.col("t");
+  for (std::size_t k = 0; k < c.rows.size(); ++k) {
+    const double t = c.rows[k][tc];
+    if (t > t1 + 1e-9) break;
+    if (t >= t0 - 1e-9 && !(e[k] <= bound)) return false;
+    for (std::size_t i = 0; i < m.stall.size(); ++i) {
+      const double qd = c.rows[k][c.col("qd" + std::to_string(i + 1))];
+      const double u = c.rows[k][c.col("ucmd" + std::to_string(i + 1))];
+      const double hi = m.stall[i] - m.stall[i] / m.no_load[i] * qd, lo = -m.stall[i] - m.stall[i] / m.no_load[i] * qd;
+      if (!(u > lo && u < hi)) return false;
+    }
+  }
+  return true;
+}
+
 class DlccCli : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -493,7 +531,52 @@ TEST_F(DlccCli, TrackingPayloadsAroundTheCapacityPassAndFailInSimulate) {
   EXPECT_NEAR(t, fail_csv.rows[first][0], 1e-9);
 }
 
-TEST_F(DlccCli, StartingOffThePathIsReportedAndEvaluatedFromThePathStart) {
+TEST_F(DlccCli, ShippedOnPathTrackingCapacityPassesBelowAndFailsAbove) {
+  // The default tracking DLCC of the 6R case: examples/iust6r_track_on_path.yaml (the printed path, the arm
+  // started on it). Re-simulated 3 % below and 3 % above the capacity, the criterion evaluated from
+  // trajectory.csv over the reported window passes and fails.
+  const fs::path sc = fs::path(ISMC_SOURCE_DIR) / "examples" / "iust6r_track_on_path.yaml";
+  const fs::path out = dir_ / "dlcc";
+  const Outcome r = ismc({"dlcc", sc.string(), "--out", out.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const char* k : {"dlcc_kg", "criterion", "bound", "window", "binding", "iterations"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["criterion"], "tracking");
+  EXPECT_DOUBLE_EQ(j["bound"].get<double>(), 0.010);
+  const double dlcc = j["dlcc_kg"].get<double>();
+  ASSERT_GT(dlcc, 0.0);
+  const double t0 = j["window"][0].get<double>(), t1 = j["window"][1].get<double>();
+  EXPECT_LE(t0, j["motion_end"].get<double>());
+  // The window's start is fixed before the search: the same for every payload tried.
+  for (const nlohmann::json& t : j["tried"]) EXPECT_DOUBLE_EQ(t["window"][0].get<double>(), t0) << t["mass_kg"];
+  const Motors m = motors_of(load_scenario(sc.string(), {}));
+  ASSERT_EQ(m.stall.size(), 6u);
+  const auto [below, below_csv] = simulate(sc, 0.97 * dlcc, "below");
+  const auto [above, above_csv] = simulate(sc, 1.03 * dlcc, "above");
+  EXPECT_TRUE(tracking_passes_over(below_csv, m, 0.010, t0, t1));
+  EXPECT_FALSE(tracking_passes_over(above_csv, m, 0.010, t0, t1));
+  std::printf("[ info ] iust6r_track_on_path: tracking DLCC %.4f kg, window [%g, %g] s, binding %s at %.3f s\n", dlcc,
+              t0, t1, j["binding"]["constraint"].get<std::string>().c_str(), j["binding"]["time"].get<double>());
+}
+
+TEST_F(DlccCli, TwoLinkTrackingCapacityHoldsOverTheReportedWindow) {
+  const fs::path sc = write("line.yaml", line_text("[-2.0, 1.0]"));
+  const Outcome r = ismc({"dlcc", sc.string(), "--step", "0.1", "--tolerance", "0.001", "--max", "2"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const double dlcc = j["dlcc_kg"].get<double>();
+  ASSERT_GT(dlcc, 0.0);
+  const double t0 = j["window"][0].get<double>(), t1 = j["window"][1].get<double>();
+  EXPECT_DOUBLE_EQ(t0, 0.0);  // a start on the path: the path start
+  const Motors m{{kStall, kStall}, {kNoLoad, kNoLoad}};
+  const auto [below, below_csv] = simulate(sc, 0.97 * dlcc, "below");
+  const auto [above, above_csv] = simulate(sc, 1.03 * dlcc, "above");
+  EXPECT_TRUE(tracking_passes_over(below_csv, m, 0.010, t0, t1));
+  EXPECT_FALSE(tracking_passes_over(above_csv, m, 0.010, t0, t1));
+}
+
+TEST_F(DlccCli, StartingOffThePathIsReportedAsItIs) {
   // 0.05 rad off at both joints: the start-up transient drives a motor to its bound at once.
   const fs::path sc = write("off.yaml", line_text("[-2.05, 1.05]"));
   const Outcome r = ismc({"dlcc", sc.string(), "--step", "0.2", "--tolerance", "0.05", "--max", "2"});
@@ -503,28 +586,52 @@ TEST_F(DlccCli, StartingOffThePathIsReportedAndEvaluatedFromThePathStart) {
   EXPECT_TRUE(j["zero_payload_fails"].get<bool>());
   EXPECT_EQ(j["binding"]["constraint"], "torque_bound");
   EXPECT_LT(j["binding"]["time"].get<double>(), 0.01);
-  const nlohmann::json& f = j["from_path_start_result"];
-  ASSERT_TRUE(f.is_object());
-  EXPECT_TRUE(f["from_path_start"].get<bool>());
-  EXPECT_GT(f["dlcc_kg"].get<double>(), 0.0);
-  // Each run's window opens at the first sample of its trace within the bound of the path.
-  const nlohmann::json& trial = f["tried"][1];
-  const auto [summary, csv] = simulate(sc, trial["mass_kg"].get<double>(), "trial");
-  const std::vector<double> e = path_errors(csv);
+  EXPECT_FALSE(j.contains("from_path_start_result"));  // no second reading with a payload-dependent window
+  ASSERT_TRUE(j["note"].is_string());
+  const auto [zero, zero_csv] = simulate(sc, 0.0, "zero");
+  const std::vector<double> e = path_errors(zero_csv);
+  EXPECT_NEAR(j["tried"][0]["start_ee_error"].get<double>(), e.front(), 1e-9);
+  EXPECT_GT(e.front(), 0.010);
+
+  // --from-path-start: the path window opens at the zero-payload run's first sample within the bound, the same
+  // for every payload; the torque bounds still count from t = 0, so the reading stays 0 kg.
+  const Outcome p = ismc({"dlcc", sc.string(), "--from-path-start", "--step", "0.2", "--tolerance", "0.05", "--max", "2"});
+  ASSERT_EQ(p.code, 0) << p.err;
+  const nlohmann::json jp = nlohmann::json::parse(p.out);
   const auto on = std::find_if(e.begin(), e.end(), [](double v) { return v <= 0.010; });
   ASSERT_NE(on, e.end());
   const std::size_t k = static_cast<std::size_t>(on - e.begin());
   ASSERT_GT(k, 0u);
-  EXPECT_NEAR(trial["window"][0].get<double>(), csv.rows[k][0], 1e-9);
-  EXPECT_EQ(trial["pass"].get<bool>(), tracking_passes(csv, 0.010, k));
+  const double entry = zero_csv.rows[k][0];
+  EXPECT_NEAR(jp["window"][0].get<double>(), entry, 1e-9);
+  ASSERT_GE(jp["tried"].size(), 2u);
+  for (const nlohmann::json& t : jp["tried"]) EXPECT_NEAR(t["window"][0].get<double>(), entry, 1e-9);
+  EXPECT_EQ(jp["dlcc_kg"].get<double>(), 0.0);
+  const Motors m{{kStall, kStall}, {kNoLoad, kNoLoad}};
+  const nlohmann::json& trial = jp["tried"][1];
+  const auto [s1, csv1] = simulate(sc, trial["mass_kg"].get<double>(), "trial");
+  EXPECT_EQ(trial["pass"].get<bool>(),
+            tracking_passes_over(csv1, m, 0.010, entry, jp["window"][1].get<double>()));
 
-  // The same window given explicitly.
-  const Outcome w = ismc({"dlcc", sc.string(), "--from-path-start", "--window", "0,1.5", "--step", "0.2", "--tolerance",
-                      "0.05", "--max", "2"});
-  ASSERT_EQ(w.code, 0) << w.err;
-  const nlohmann::json jw = nlohmann::json::parse(w.out);
-  EXPECT_DOUBLE_EQ(jw["dlcc_kg"].get<double>(), f["dlcc_kg"].get<double>());
-  EXPECT_TRUE(jw["from_path_start_result"].is_null());
+  // A window that cannot open before the motion (or the window) ends fails at 0 kg as off_path.
+  const Outcome n = ismc({"dlcc", sc.string(), "--from-path-start", "--window", "0,0.005", "--step", "0.2",
+                          "--tolerance", "0.05", "--max", "2"});
+  ASSERT_EQ(n.code, 0) << n.err;
+  const nlohmann::json jn = nlohmann::json::parse(n.out);
+  EXPECT_EQ(jn["dlcc_kg"].get<double>(), 0.0);
+  EXPECT_EQ(jn["binding"]["constraint"], "off_path");
+  EXPECT_TRUE(jn["window"][0].is_null());
+}
+
+TEST_F(DlccCli, RefusesATrackingWindowOpeningAfterTheMotionEnds) {
+  // The line moves for 1 s of a 1.5 s run: a path window from 1.2 s would judge only the hold.
+  const fs::path sc = write("line.yaml", line_text("[-2.0, 1.0]"));
+  const Outcome r = ismc({"dlcc", sc.string(), "--window", "1.2,1.5"});
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_NE(r.err.find("motion"), std::string::npos) << r.err;
+  const Outcome ok = ismc({"dlcc", sc.string(), "--window", "1,1.5", "--step", "0.5", "--tolerance", "0.1", "--max", "1"});
+  EXPECT_EQ(ok.code, 0) << ok.err;
 }
 
 TEST_F(DlccCli, CompareGivesOneCapacityPerLaw) {
