@@ -131,18 +131,19 @@ std::vector<Search> plan_searches(Results& r) {
   };
   for (const ControllerType c : kDlccSectionLaws) {
     const std::string n = to_string(c);
-    // PTP: the final error at the run's last sample. Tracking: the window opened when the tool first comes
-    // within the bound of the path, and the whole run from the scenario's initial state.
+    // PTP: the final error at the run's last sample. Tracking (eq. (4.1) torque bounds from t = 0, the path
+    // error from a start fixed before the search): the arm started on the path, path window from t = 0 (the
+    // reading compared with the paper), and the scenario's own initial state (the printed x(0)), path window
+    // from the zero-payload run's entry time.
     add("ptp/" + n, c, dlcc_options(DlccCriterion::ptp, false), with_controller(r.ptp_file, c));
-    add("track_path_start/" + n, c, dlcc_options(DlccCriterion::tracking, true), with_controller(r.track_file, c));
-    add("track_whole/" + n, c, dlcc_options(DlccCriterion::tracking, false), with_controller(r.track_file, c));
+    add("track_on_path/" + n, c, dlcc_options(DlccCriterion::tracking, false),
+        started_on_path(with_controller(r.track_file, c)));
+    add("track_x0/" + n, c, dlcc_options(DlccCriterion::tracking, true), with_controller(r.track_file, c));
   }
   // PTP read at the end of the motion instead of at the run's last sample.
   DlccOptions end_of_motion = dlcc_options(DlccCriterion::ptp, false);
   end_of_motion.window_end_s = motion_end_s(r.ptp_file);
   add("ptp_end_of_motion/ismc", ControllerType::ismc, end_of_motion, r.ptp_file);
-  add("track_on_path_whole/ismc", ControllerType::ismc, dlcc_options(DlccCriterion::tracking, false),
-      started_on_path(r.track_file));
   // The armature (reflected rotor inertia) of iust6r is derived, not published: the same PTP search on the arm
   // without it measures how much the capacity owes to it.
   add("ptp_no_armature/ismc", ControllerType::ismc, dlcc_options(DlccCriterion::ptp, false),
@@ -184,9 +185,9 @@ void run_at_capacity(Results& r, int threads, bool progress) {
     r.ptp_at_dlcc = Run{"iust6r_ptp_ismc_at_dlcc", with_payload_mass(r.ptp_file, p.result.dlcc_kg), {}, {}, false};
     tasks.push_back({"run " + r.ptp_at_dlcc.key, [&r] { run_traced(r.ptp_at_dlcc); }});
   }
-  if (const DlccOutcome& t = r.dlcc.at("track_path_start/ismc"); has_capacity(t)) {
-    r.track_at_dlcc =
-        Run{"iust6r_track_ismc_at_dlcc", with_payload_mass(r.track_file, t.result.dlcc_kg), {}, {}, false};
+  if (const DlccOutcome& t = r.dlcc.at("track_on_path/ismc"); has_capacity(t)) {
+    r.track_at_dlcc = Run{"iust6r_track_ismc_on_path_at_dlcc",
+                          with_payload_mass(started_on_path(r.track_file), t.result.dlcc_kg), {}, {}, false};
     tasks.push_back({"run " + r.track_at_dlcc.key, [&r] { run_traced(r.track_at_dlcc); }});
   }
   run_tasks(tasks, threads, progress);

@@ -353,7 +353,7 @@ void ordering_table(Context& ctx, const Results& r) {
       }
   ctx.table(fmt::format("The paper's ordering on the board's sensing: ISMC below SMC in peak torque (largest over the "
                         "joints, whole run) and in the RMS tool error on the path (from the first sample within "
-                        "{:g} mm of it, the window of section 4), both runs complete (\"holds\"), else \"fails\"",
+                        "{:g} mm of it, each run from its own entry), both runs complete (\"holds\"), else \"fails\"",
                         kTrackBound_m * 1e3),
             t, "data/board_sensing_ordering.csv");
 }

@@ -1,6 +1,8 @@
 // Small helpers of `ismc reproduce` shared by the sections: the DLCC settings and their texts, a run's state
 // and tool error, column helpers and the names of the laws.
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -59,6 +61,17 @@ std::string binding_text(const DlccOutcome& o) {
   return s;
 }
 
+std::string bound_touch_text(const DlccOutcome& o) {
+  if (!o.computed) return "not computed";
+  const DlccResult& r = o.result;
+  const int runs = static_cast<int>(r.tried.size());
+  if (r.runs_at_bound == 0) return fmt::format("no (0 of {} runs)", runs);
+  double lightest = std::numeric_limits<double>::infinity();
+  for (const DlccTrial& t : r.tried)
+    if (t.bound_touched) lightest = std::min(lightest, t.mass_kg);
+  return fmt::format("yes ({} of {} runs, the lightest {})", r.runs_at_bound, runs, fmt_kg(lightest));
+}
+
 bool has_capacity(const DlccOutcome& o) noexcept {
   return o.computed && o.result.bracketed && !o.result.zero_payload_fails && o.result.dlcc_kg > 0.0;
 }
@@ -89,6 +102,15 @@ std::vector<double> tool_error(const Run& r, double scale) {
     e[i] = scale * std::sqrt((x[i] - xd[i]) * (x[i] - xd[i]) + (y[i] - yd[i]) * (y[i] - yd[i]) +
                              (z[i] - zd[i]) * (z[i] - zd[i]));
   return e;
+}
+
+double max_tool_error_until(const Run& r, double t_end_s) {
+  if (!r.done) return std::nan("");
+  const std::vector<double> e = tool_error(r);
+  const std::vector<double>& t = r.col("t");
+  double worst = 0.0;
+  for (std::size_t i = 0; i < e.size() && t[i] <= t_end_s + 1e-9; ++i) worst = std::max(worst, e[i]);
+  return worst;
 }
 
 double first_time_within(const Run& r, double bound) {

@@ -168,8 +168,12 @@ void two_link_path_item(Document& doc, Differences& d, const Results& r) {
   const auto& ismc = r.tl_ismc.result;
   d.add("two-link path", "max |u1| SMC, ours / paper", smc.max_abs_torque(0) / kPaperSmcMaxU1, 3, "1");
   d.add("two-link path", "max |u1| ISMC, ours / paper", ismc.max_abs_torque(0) / kPaperIsmcMaxU1, 3, "1");
-  d.add("two-link path", "maximum error SMC, ours / paper", smc.max_ee_error / kPaperSmcMaxErr, 3, "1");
-  d.add("two-link path", "maximum error ISMC, ours / paper", ismc.max_ee_error / kPaperIsmcMaxErr, 3, "1");
+  // Table 3's span: the reference's motion (section 2).
+  const double smc_err = max_tool_error_until(r.tl_smc, motion_end_s(r.tl_smc.scenario));
+  const double ismc_err = max_tool_error_until(r.tl_ismc, motion_end_s(r.tl_ismc.scenario));
+  d.add("two-link path", "maximum error SMC (over the path's motion), ours / paper", smc_err / kPaperSmcMaxErr, 3, "1");
+  d.add("two-link path", "maximum error ISMC (over the path's motion), ours / paper", ismc_err / kPaperIsmcMaxErr, 3,
+        "1");
   const double u1 = smc.max_abs_torque(0) / ismc.max_abs_torque(0), u2 = smc.max_abs_torque(1) / ismc.max_abs_torque(1);
   const double p1 = kPaperSmcMaxU1 / kPaperIsmcMaxU1, p2 = kPaperSmcMaxU2 / kPaperIsmcMaxU2;
   const bool carries = (u1 > 1.0) == (p1 > 1.0) && (u2 > 1.0) == (p2 > 1.0);
@@ -177,11 +181,11 @@ void two_link_path_item(Document& doc, Differences& d, const Results& r) {
   doc.paragraph(fmt::format(
       "**The two-link path is not printed** (Fig. 8 only shows it), nor the start, the duration or the sample "
       "period. Ours is {}, starting {}. Its torques are not the paper's: our peak |u1| is {:.2f} of the paper's for "
-      "SMC and {:.2f} for ISMC, our largest error {:.2f} and {:.3f} of the paper's. {}: SMC over ISMC is {:.1f} "
+      "SMC and {:.2f} for ISMC, our largest error over the path's motion {:.2f} and {:.3f} of the paper's. {}: SMC over ISMC is {:.1f} "
       "(ours) against {:.1f} (paper) for |u1| and {:.1f} against {:.1f} for |u2|.",
       path_text(sc), starts_at_rest_on_reference(sc) ? "on the path at rest" : "off the path's first sample",
       smc.max_abs_torque(0) / kPaperSmcMaxU1, ismc.max_abs_torque(0) / kPaperIsmcMaxU1,
-      smc.max_ee_error / kPaperSmcMaxErr, ismc.max_ee_error / kPaperIsmcMaxErr,
+      smc_err / kPaperSmcMaxErr, ismc_err / kPaperIsmcMaxErr,
       carries ? "What does carry over is the comparison" : "Not even the comparison carries over", u1, p1, u2, p2));
 }
 
@@ -226,18 +230,16 @@ void initial_state_item(Context& ctx, Differences& d, const Results& r) {
   const double off = (fk - start).norm();
   const double mm = kTrackBound_m * 1e3;
   d.add("initial state", "distance of FK(x(0)) from the path's start", off, 4, "m");
-  const DlccOutcome& dw = r.dlcc.at("track_whole/ismc");
-  const DlccOutcome& dp = r.dlcc.at("track_path_start/ismc");
-  const DlccOutcome& don = r.dlcc.at("track_on_path_whole/ismc");
+  const DlccOutcome& dx = r.dlcc.at("track_x0/ismc");
+  const DlccOutcome& don = r.dlcc.at("track_on_path/ismc");
   const double t_in = first_time_within(r.track_ismc, kTrackBound_m);
   if (std::isfinite(t_in))
     d.add("initial state",
           fmt::format("time until the tool is within {:g} mm of the path (ISMC, {:g} kg)", mm,
                       r.track_file.robot.payload.mass),
           t_in, 3, "s");
-  for (const auto& [o, what] : {std::pair<const DlccOutcome*, const char*>{&dw, "tracking DLCC, whole run from x(0)"},
-                                {&dp, "tracking DLCC, window from the path start"},
-                                {&don, "tracking DLCC, whole run, started on the path"}})
+  for (const auto& [o, what] : {std::pair<const DlccOutcome*, const char*>{&dx, "tracking DLCC from x(0)"},
+                                {&don, "tracking DLCC, started on the path"}})
     if (o->computed && o->result.bracketed && !o->result.zero_payload_fails)
       d.add("initial state", what, o->result.dlcc_kg, 3, "kg");
   const ScenarioResult& run = r.track_ismc.result;
@@ -250,11 +252,11 @@ void initial_state_item(Context& ctx, Differences& d, const Results& r) {
   const bool printed = r.track_file.initial_q.size() == 6 && (r.track_file.initial_q - Eigen::VectorXd(x0)).norm() == 0.0;
   ctx.doc.paragraph(fmt::format(
       "**The printed initial state is off the path.** FK of x(0) = {} rad is {} m, {:.3f} m from the path's start "
-      "{} m: {:.1f} times the {:g} mm bound. The ISMC run from {} {}. The whole-run DLCC is {} ({}); with the "
-      "window opened at the path start it is {}; started on the path, {}.",
+      "{} m: {:.1f} times the {:g} mm bound. The ISMC run from {} {}. The tracking DLCC from there (the eq. (4.1) "
+      "bounds judged from t = 0) is {} ({}); started on the path, {} ({}).",
       joints_text(Eigen::VectorXd(x0)), fmt::format("({:.3f}, {:.3f}, {:.3f})", fk.x(), fk.y(), fk.z()), off, point_text(start, 3), off / kTrackBound_m, mm,
       printed ? std::string("x(0)") : fmt::format("the example's x(0) = {} rad", joints_text(r.track_file.initial_q)),
-      run_text, dlcc_text(dw), binding_text(dw), dlcc_text(dp), dlcc_text(don)));
+      run_text, dlcc_text(dx), binding_text(dx), dlcc_text(don), binding_text(don)));
 }
 
 /// Why a run from x(0) can stop: the eq. (4.1) bound held over a sample period (only when it stopped).

@@ -139,11 +139,13 @@ struct Results {
   fs::path examples;
   Scenario tl_smc_file, tl_ismc_file, ptp_file, track_file;
   Run tl_smc, tl_ismc, ptp_ismc, ptp_smc, track_ismc, track_on_path;
-  Run ptp_at_dlcc, track_at_dlcc;  ///< ISMC at its computed DLCC (empty when it was not computed)
+  Run ptp_at_dlcc;   ///< ISMC at its computed PTP DLCC (empty when it was not computed)
+  Run track_at_dlcc; ///< ISMC started on the path at its tracking DLCC (empty when it was not computed)
   /// The tracking run from x(0) on the arm without armature, plant and controller model alike (result only).
   Run track_no_armature;
-  /// Keys: "<case>/<controller>", case one of ptp, ptp_end_of_motion, ptp_no_armature, track_path_start,
-  /// track_whole, track_on_path_whole.
+  /// Keys: "<case>/<controller>", case one of ptp, ptp_end_of_motion, ptp_no_armature, track_on_path (the
+  /// arm started on the path), track_x0 (the scenario's initial state, the path window from the zero-payload
+  /// run's entry time).
   std::map<std::string, DlccOutcome> dlcc;
   /// Section 7: the laws on the board's sensing, per case (plan_board()).
   std::vector<BoardCase> board;
@@ -242,12 +244,17 @@ std::string fmt_kg(double kg);                      ///< "0.920 kg"
 DlccOptions dlcc_options(DlccCriterion c, bool from_path_start);  ///< the settings of every search here
 std::string dlcc_text(const DlccOutcome& o);        ///< "0.921 kg" or "not computed (why)"
 std::string binding_text(const DlccOutcome& o);     ///< "torque bound, joint 3 (lower) at 1.234 s"
+/// Whether a command reached an eq. (4.1) bound in any run of the search: "no (0 of 33 runs)" or "yes (12 of
+/// 33 runs, the lightest 1.200 kg)".
+std::string bound_touch_text(const DlccOutcome& o);
 /// Whether the search found a capacity that a run can carry (bracketed, above zero).
 bool has_capacity(const DlccOutcome& o) noexcept;
 std::vector<double> every(const std::vector<double>& v, std::size_t stride);  ///< v[0], v[stride], ... and the last
 std::vector<double> scaled(const std::vector<double>& v, double k);
 /// |p - p_des| per sample of a run's record, times `scale`.
 std::vector<double> tool_error(const Run& r, double scale = 1.0);
+/// The largest tool error |p - p_d| (m) over the samples at or before t_end_s (NaN for a run not done).
+double max_tool_error_until(const Run& r, double t_end_s);
 /// First time the tool of a run is within `bound` of its desired point; NaN if never.
 double first_time_within(const Run& r, double bound);
 /// "completed (7 s)" or "**stopped** at t = ... (status, quantity, controller: ...)".

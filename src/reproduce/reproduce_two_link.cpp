@@ -54,6 +54,28 @@ double extent(const std::vector<Vec3<double>>& path) {
   return (hi - lo).norm();
 }
 
+/// Table 3's maximum tool error is taken over a stated span, the reference's motion [0, motion end] (the
+/// path's revolution with its ramps), not up to the run's last sample: a growing error read there depends on how
+/// long the run goes on holding the end point.
+struct SpanErrors {
+  double smc_end_s = 0.0, ismc_end_s = 0.0;  ///< end of each run's span (s)
+  double smc = 0.0, ismc = 0.0;              ///< max tool error over it (m)
+  std::string text() const {
+    return smc_end_s == ismc_end_s ? fmt::format("t = 0 to {:g} s (the path's motion)", smc_end_s)
+                                   : fmt::format("t = 0 to {:g} s (SMC) and {:g} s (ISMC) (the paths' motions)",
+                                                 smc_end_s, ismc_end_s);
+  }
+};
+
+SpanErrors span_errors(const Run& smc, const Run& ismc) {
+  SpanErrors e;
+  e.smc_end_s = motion_end_s(smc.scenario);
+  e.ismc_end_s = motion_end_s(ismc.scenario);
+  e.smc = max_tool_error_until(smc, e.smc_end_s);
+  e.ismc = max_tool_error_until(ismc, e.ismc_end_s);
+  return e;
+}
+
 void intro(Document& doc, const Run& smc, const Run& ismc) {
   const Scenario& a = smc.scenario;
   const Scenario& b = ismc.scenario;
@@ -72,7 +94,7 @@ void intro(Document& doc, const Run& smc, const Run& ismc) {
       run_state(smc), controller_name(b.controller), run_state(ismc)));
 }
 
-void figure8(Context& ctx, const Run& smc, const Run& ismc) {
+void figure8(Context& ctx, const Run& smc, const Run& ismc, const SpanErrors& se) {
   Columns c;
   const std::size_t k = kPathStride;
   c.add("t", every(ismc.col("t"), k));
@@ -99,17 +121,17 @@ void figure8(Context& ctx, const Run& smc, const Run& ismc) {
   p.series.push_back(line(csv, "6:7", controller_name(ismc.scenario.controller), kIsmcColour, 1.4, 1));
   f.panels.push_back(p);
   const double size = extent(desired_path(ismc.scenario));
-  const double worst = std::max(smc.result.max_ee_error, ismc.result.max_ee_error);
+  const double worst = std::max(se.smc, se.ismc);
   ctx.figure(f,
              fmt::format("Fig. 8 (paper) / ours: the tool's path in the plane of the arm under SMC and ISMC, and the "
-                         "desired path (every {}th sample). {} (the largest tool error, {:.1f} mm, is {:.2g} % of the "
-                         "path's {:.2f} m extent); Fig. 9 shows the errors.",
+                         "desired path (every {}th sample). {} (the largest tool error over {}, {:.1f} mm, is {:.2g} % "
+                         "of the path's {:.2f} m extent); Fig. 9 shows the errors.",
                          k, worst < kCoincide * size ? "At this scale the three coincide" : "The runs leave the path visibly",
-                         worst * 1e3, 100 * worst / size, size),
+                         se.text(), worst * 1e3, 100 * worst / size, size),
              csv);
 }
 
-void figure9(Context& ctx, const Run& smc, const Run& ismc) {
+void figure9(Context& ctx, const Run& smc, const Run& ismc, const SpanErrors& se) {
   Columns c;
   c.add("t", ismc.col("t"));
   c.add("error_smc_mm", tool_error(smc, 1e3));
@@ -128,8 +150,10 @@ void figure9(Context& ctx, const Run& smc, const Run& ismc) {
   p.series.push_back(line(csv, "1:3", controller_name(ismc.scenario.controller), kIsmcColour, 1.8));
   f.panels.push_back(p);
   ctx.figure(f,
-             fmt::format("Fig. 9 (paper) / ours: distance of the tool from the desired point (log scale). Ours peak "
-                         "at {:.2f} mm (SMC) and {:.3f} mm (ISMC); the paper's maxima: {:g} mm (SMC), {:g} mm (ISMC).",
+             fmt::format("Fig. 9 (paper) / ours: distance of the tool from the desired point (log scale). Over {} "
+                         "ours peak at {:.2f} mm (SMC) and {:.3f} mm (ISMC) (over the whole run, to {:g} s: {:.2f} and "
+                         "{:.3f} mm); the paper's maxima: {:g} mm (SMC), {:g} mm (ISMC).",
+                         se.text(), se.smc * 1e3, se.ismc * 1e3, run_end_s(ismc.scenario),
                          smc.result.max_ee_error * 1e3, ismc.result.max_ee_error * 1e3, kPaperSmcMaxErr * 1e3,
                          kPaperIsmcMaxErr * 1e3),
              csv);
@@ -171,20 +195,24 @@ void figure10(Context& ctx, const Run& smc, const Run& ismc) {
   }
 }
 
-void table3(Context& ctx, const Run& smc, const Run& ismc) {
+void table3(Context& ctx, const Run& smc, const Run& ismc, const SpanErrors& se) {
   Table t;
-  t.header = {"method", "max |u1| (N m)", "paper", "max |u2| (N m)", "paper", "maximum error (m)", "paper"};
+  t.header = {"method", "max |u1| (N m)", "paper", "max |u2| (N m)", "paper",
+              fmt::format("maximum error over {} (m)", se.text()), "paper"};
   t.rows.push_back({Cell::str(controller_name(smc.scenario.controller)), Cell::num(smc.result.max_abs_torque(0), 4), Cell::num(kPaperSmcMaxU1, 4),
                     Cell::num(smc.result.max_abs_torque(1), 4), Cell::num(kPaperSmcMaxU2, 4),
-                    Cell::num(smc.result.max_ee_error, 4), Cell::num(kPaperSmcMaxErr, 4)});
+                    Cell::num(se.smc, 4), Cell::num(kPaperSmcMaxErr, 4)});
   t.rows.push_back({Cell::str(controller_name(ismc.scenario.controller)), Cell::num(ismc.result.max_abs_torque(0), 4), Cell::num(kPaperIsmcMaxU1, 4),
                     Cell::num(ismc.result.max_abs_torque(1), 4), Cell::num(kPaperIsmcMaxU2, 4),
-                    Cell::num(ismc.result.max_ee_error, 4), Cell::num(kPaperIsmcMaxErr, 4)});
-  ctx.table("Table 3: maximum joint torques and maximum tool error, ours beside the paper's", t,
+                    Cell::num(se.ismc, 4), Cell::num(kPaperIsmcMaxErr, 4)});
+  ctx.table(fmt::format("Table 3: maximum joint torques over the whole run and maximum tool error over {}, ours beside "
+                        "the paper's",
+                        se.text()),
+            t,
             "data/table3_two_link.csv");
 }
 
-void table3_ratios(Context& ctx, const Run& smc, const Run& ismc) {
+void table3_ratios(Context& ctx, const Run& smc, const Run& ismc, const SpanErrors& se) {
   const auto ratio = [](double a, double b) { return b != 0.0 ? a / b : std::nan(""); };
   Table t;
   t.header = {"quantity", "ours", "paper"};
@@ -194,8 +222,8 @@ void table3_ratios(Context& ctx, const Run& smc, const Run& ismc) {
   t.rows.push_back({Cell::str("max |u2|, SMC / ISMC"),
                     Cell::num(ratio(smc.result.max_abs_torque(1), ismc.result.max_abs_torque(1)), 2),
                     Cell::num(kPaperSmcMaxU2 / kPaperIsmcMaxU2, 2)});
-  t.rows.push_back({Cell::str("maximum error, SMC / ISMC"),
-                    Cell::num(ratio(smc.result.max_ee_error, ismc.result.max_ee_error), 2),
+  t.rows.push_back({Cell::str(fmt::format("maximum error over {}, SMC / ISMC", se.text())),
+                    Cell::num(ratio(se.smc, se.ismc), 2),
                     Cell::num(kPaperSmcMaxErr / kPaperIsmcMaxErr, 2)});
   for (int j = 0; j < 2; ++j) {
     t.rows.push_back({Cell::str(fmt::format("chattering index of u{}, {} (N m/s)", j + 1, controller_name(smc.scenario.controller))),
@@ -213,25 +241,25 @@ void table3_ratios(Context& ctx, const Run& smc, const Run& ismc) {
 /// Within this fraction of the paper's value an absolute number counts as the paper's.
 constexpr double kClose = 0.10;
 
-void reading(Document& doc, const Run& smc, const Run& ismc) {
+void reading(Document& doc, const Run& smc, const Run& ismc, const SpanErrors& se) {
   const ScenarioResult& a = smc.result;
   const ScenarioResult& b = ismc.result;
   const bool holds = a.max_abs_torque(0) > b.max_abs_torque(0) && a.max_abs_torque(1) > b.max_abs_torque(1) &&
-                     a.max_ee_error > b.max_ee_error;
+                     se.smc > se.ismc;
   // Ours over the paper's for the six numbers of Table 3.
   const double ratios[6] = {a.max_abs_torque(0) / kPaperSmcMaxU1,  a.max_abs_torque(1) / kPaperSmcMaxU2,
-                            a.max_ee_error / kPaperSmcMaxErr,       b.max_abs_torque(0) / kPaperIsmcMaxU1,
-                            b.max_abs_torque(1) / kPaperIsmcMaxU2, b.max_ee_error / kPaperIsmcMaxErr};
+                            se.smc / kPaperSmcMaxErr,              b.max_abs_torque(0) / kPaperIsmcMaxU1,
+                            b.max_abs_torque(1) / kPaperIsmcMaxU2, se.ismc / kPaperIsmcMaxErr};
   const auto [lo, hi] = std::minmax_element(std::begin(ratios), std::end(ratios));
   const bool close = *lo >= 1.0 - kClose && *hi <= 1.0 + kClose;
   doc.paragraph(fmt::format(
       "Reading: the paper's conclusion (ISMC needs less torque and tracks more precisely than SMC) {} in our runs: "
       "SMC over ISMC is {:.1f} and {:.1f} for the peak torques of joints 1 and 2 (paper: {:.1f} and {:.1f}) and "
-      "{:.1f} for the largest tool error (paper: {:.1f}). The absolute values {} Table 3 (ours over the paper's "
+      "{:.1f} for the largest tool error over {} (paper: {:.1f}). The absolute values {} Table 3 (ours over the paper's "
       "from {:.3g} to {:.3g}); the path, which the paper does not print, is ours (see \"Where we differ\").",
       holds ? "holds" : "does not hold", a.max_abs_torque(0) / b.max_abs_torque(0),
       a.max_abs_torque(1) / b.max_abs_torque(1), kPaperSmcMaxU1 / kPaperIsmcMaxU1, kPaperSmcMaxU2 / kPaperIsmcMaxU2,
-      a.max_ee_error / b.max_ee_error, kPaperSmcMaxErr / kPaperIsmcMaxErr,
+      se.smc / se.ismc, se.text(), kPaperSmcMaxErr / kPaperIsmcMaxErr,
       close ? fmt::format("are within {:g} % of", 100 * kClose) : std::string("differ from"), *lo, *hi));
 }
 
@@ -240,12 +268,13 @@ void reading(Document& doc, const Run& smc, const Run& ismc) {
 void section_two_link(Context& ctx, const Results& r) {
   ctx.doc.heading(2, "2. Section 6.1: the two-link arm, SMC against ISMC (Figs. 8-10, Table 3)");
   intro(ctx.doc, r.tl_smc, r.tl_ismc);
-  figure8(ctx, r.tl_smc, r.tl_ismc);
-  figure9(ctx, r.tl_smc, r.tl_ismc);
+  const SpanErrors se = span_errors(r.tl_smc, r.tl_ismc);
+  figure8(ctx, r.tl_smc, r.tl_ismc, se);
+  figure9(ctx, r.tl_smc, r.tl_ismc, se);
   figure10(ctx, r.tl_smc, r.tl_ismc);
-  table3(ctx, r.tl_smc, r.tl_ismc);
-  table3_ratios(ctx, r.tl_smc, r.tl_ismc);
-  reading(ctx.doc, r.tl_smc, r.tl_ismc);
+  table3(ctx, r.tl_smc, r.tl_ismc, se);
+  table3_ratios(ctx, r.tl_smc, r.tl_ismc, se);
+  reading(ctx.doc, r.tl_smc, r.tl_ismc, se);
 }
 
 }  // namespace ismc::reproduce

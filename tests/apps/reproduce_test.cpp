@@ -291,6 +291,13 @@ void ThePapersNumbersStandBesideOurs() {
   EXPECT_NE(md_.find("Run time:"), std::string::npos);
 }
 
+/// Seconds as the report prints a time of the reference ({:g}).
+std::string fmt_seconds(double t) {
+  std::ostringstream o;
+  o << t;
+  return o.str();
+}
+
 void Table3IsWhatIsmcSimulateGives() {
   // The same scenarios through `ismc simulate`: the report must carry that program's peak torques and error.
   const fs::path tmp = base_ / "sim";
@@ -311,7 +318,32 @@ void Table3IsWhatIsmcSimulateGives() {
     const nlohmann::json s = nlohmann::json::parse(slurp(out / "summary.json"));
     EXPECT_DOUBLE_EQ(std::stod(csv[static_cast<std::size_t>(k + 1)][1]), s.at("max_abs_torque")[0].get<double>());
     EXPECT_DOUBLE_EQ(std::stod(csv[static_cast<std::size_t>(k + 1)][3]), s.at("max_abs_torque")[1].get<double>());
-    EXPECT_DOUBLE_EQ(std::stod(csv[static_cast<std::size_t>(k + 1)][5]), s.at("max_ee_error").get<double>());
+    // The maximum error over the stated span, the path's motion: recomputed here from trajectory.csv, up to the
+    // last sample at which the desired tool point still moves (the report states that span in the column).
+    std::vector<std::vector<std::string>> tr = parse_csv(slurp(out / "trajectory.csv"));
+    while (!tr.empty() && tr.back().size() < tr.front().size()) tr.pop_back();  // a trailing empty line
+    ASSERT_GT(tr.size(), 2u);
+    const auto col = [&](const std::string& name) {
+      const auto it = std::find(tr[0].begin(), tr[0].end(), name);
+      EXPECT_NE(it, tr[0].end()) << name;
+      return static_cast<std::size_t>(it - tr[0].begin());
+    };
+    const std::size_t t = col("t"), x = col("ee_x"), y = col("ee_y"), z = col("ee_z"), xd = col("ee_x_des"),
+                      yd = col("ee_y_des"), zd = col("ee_z_des");
+    std::size_t last_move = 1;
+    for (std::size_t i = 2; i < tr.size(); ++i)
+      if (tr[i][xd] != tr[i - 1][xd] || tr[i][yd] != tr[i - 1][yd] || tr[i][zd] != tr[i - 1][zd]) last_move = i;
+    double worst = 0.0, whole = 0.0;
+    for (std::size_t i = 1; i < tr.size(); ++i) {
+      const double e = std::hypot(std::stod(tr[i][x]) - std::stod(tr[i][xd]), std::stod(tr[i][y]) - std::stod(tr[i][yd]),
+                                  std::stod(tr[i][z]) - std::stod(tr[i][zd]));
+      whole = std::max(whole, e);
+      if (i <= last_move) worst = std::max(worst, e);
+    }
+    EXPECT_NEAR(std::stod(csv[static_cast<std::size_t>(k + 1)][5]), worst, 1e-12 + 1e-9 * worst);
+    EXPECT_NEAR(whole, s.at("max_ee_error").get<double>(), 1e-12 + 1e-9 * whole);
+    const std::string span = fmt_seconds(std::stod(tr[last_move][t]));
+    EXPECT_NE(csv[0][5].find("t = 0 to " + span + " s"), std::string::npos) << csv[0][5] << " / " << span;
   }
 }
 
