@@ -495,7 +495,8 @@ DlccResult find_dlcc(const Scenario& scenario, const DlccOptions& o, const DlccP
     const long k0 = static_cast<long>(std::ceil(ws / T - 1e-9));
     const long k_motion = static_cast<long>(std::floor(motion_end / T + 1e-9));
     const long k_end = static_cast<long>(std::floor(we / T + 1e-9));
-    const long k_last = std::min({k_motion, k_end, static_cast<long>(w0.criteria.ee_error.size()) - 1});
+    // Before the window's last sample, so that the window keeps at least two samples.
+    const long k_last = std::min({k_motion, k_end - 1, static_cast<long>(w0.criteria.ee_error.size()) - 1});
     double closest = kInf;
     const long k = path_entry(w0.criteria, o.bound_m, k0, k_last, closest);
     if (k < 0) {

@@ -40,7 +40,7 @@ namespace ismc {
 
 enum class DlccCriterion {
   ptp,       ///< Fig. 4a: final tool error within the bound
-  tracking,  ///< Fig. 4b: commanded torques inside eq. (4.1) and path error within the bound over the window
+  tracking,  ///< Fig. 4b: commanded torques inside eq. (4.1) from t = 0, path error within the bound over the window
 };
 
 /// "ptp" or "tracking".
@@ -60,8 +60,8 @@ double default_bound_m(DlccCriterion c) noexcept;
 enum class DlccConstraint {
   none,          ///< passed (or nothing bound: no failure up to max_kg)
   final_error,   ///< ptp: the tool error at the end of the window exceeds the bound
-  torque_bound,  ///< tracking: a commanded torque reached an eq. (4.1) bound inside the window
-  path_error,    ///< tracking: the path error exceeded the bound inside the window
+  torque_bound,  ///< tracking: a commanded torque reached an eq. (4.1) bound (from t = 0 to the window's end)
+  path_error,    ///< tracking: the path error exceeded the bound inside the path window
   off_path,      ///< tracking from the path start: the zero-payload run's tool never came within the bound of
                  ///< the path before the reference's motion ended, so no path window can open
   run_stopped,   ///< the simulation stopped (non-finite state, controller error, singular M)
