@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -17,10 +18,13 @@
 #include "cli_util.hpp"
 #include "commands.hpp"
 #include "ismc/analysis/dlcc.hpp"
+#include "ismc/campaign/sweep.hpp"
 #include "ismc/control/registry.hpp"
 #include "ismc/core/errors.hpp"
 #include "ismc/io/scenario.hpp"
+#include "ismc/io/staged_directory.hpp"
 #include "ismc/io/trajectory_csv.hpp"
+#include "ismc/run/parallel.hpp"
 
 namespace ismc::app {
 
@@ -42,6 +46,9 @@ struct DlccArgs {
   std::vector<std::string> sets;
   std::string compare;
   bool table = false;
+  long monte_carlo = 0;
+  std::vector<std::string> vary;
+  long long seed = 1;
 };
 
 /// The registry's keywords (control/registry.hpp), "smc, bl_smc, ...".
@@ -279,6 +286,75 @@ void write_outputs(const std::string& dir, const nlohmann::json& j, const std::s
   write_file_atomic((std::filesystem::path(dir) / "dlcc.json").string(), j.dump(2) + "\n");
 }
 
+/// --monte-carlo N --vary KEY=DIST: the DLCC of N draws of the scenario, as a sweep with measure dlcc
+/// (campaign/sweep.hpp) into --out; prints the percentiles of the capacity.
+void run_monte_carlo(const DlccArgs& a, const DlccOptions& o, const std::optional<DlccCriterion>& criterion) {
+  if (a.monte_carlo < 1 || a.monte_carlo > 10'000'000)
+    throw InputError(ErrorKind::usage, fmt::format("--monte-carlo: expected 1 to 10000000 draws, found {}", a.monte_carlo));
+  if (a.vary.empty()) throw InputError(ErrorKind::usage, "--monte-carlo: expected at least one --vary KEY=DISTRIBUTION");
+  if (a.out.empty()) throw InputError(ErrorKind::usage, "--monte-carlo: expected --out DIR (the set's runs, resumable)");
+  if (!a.controller.empty() || !a.compare.empty())
+    throw InputError(ErrorKind::usage, "--monte-carlo: --controller and --compare are not taken; set the law in the scenario");
+  if (a.seed < 0) throw InputError(ErrorKind::usage, fmt::format("--seed: expected 0 or more, found {}", a.seed));
+  SweepSpec spec;
+  spec.source = a.scenario;
+  spec.scenario_path = a.scenario;
+  spec.seed = static_cast<std::uint64_t>(a.seed);
+  spec.draws = a.monte_carlo;
+  spec.runs_given = true;
+  spec.measure = SweepMeasure::dlcc;
+  spec.dlcc = o;
+  spec.dlcc.threads = 1;
+  if (criterion) {
+    spec.dlcc.criterion = *criterion;
+    spec.dlcc_criterion_given = true;
+  }
+  spec.dlcc_bound_given = a.bound.has_value();
+  for (const std::string& v : a.vary) {
+    const std::size_t eq = v.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw InputError(ErrorKind::usage, fmt::format("--vary: expected KEY={{uniform: [a, b]}} or the like, found '{}'", v));
+    const std::string key = v.substr(0, eq);
+    for (const SweepRandomAxis& r : spec.random)
+      if (r.key == key) throw InputError(ErrorKind::usage, fmt::format("--vary: '{}' is given twice", key));
+    spec.random.push_back(parse_random_axis(key, v.substr(eq + 1), "--vary " + key));
+  }
+  SweepOptions so;
+  so.out = a.out;
+  so.threads = a.threads;
+  so.sets = a.sets;
+  so.progress = ::isatty(STDERR_FILENO) == 1;
+  const MpiSession mpi;
+  install_interrupt_handler();
+  SweepReport rep;
+  try {
+    rep = run_sweep(spec, so, mpi);
+  } catch (const Interrupted&) {
+    std::fprintf(stderr, "\nismc: dlcc --monte-carlo interrupted; the finished draws are kept in %s/runs: run the "
+                         "same command again to resume\n", a.out.c_str());
+    std::fflush(stderr);
+    ::signal(SIGINT, SIG_DFL);
+    ::raise(SIGINT);
+    throw InputError(ErrorKind::output, "interrupted");
+  }
+  if (mpi.rank() != 0) return;
+  const nlohmann::json sum = nlohmann::json::parse(report::read_bytes(rep.summary_json));
+  nlohmann::json j;
+  j["scenario"] = a.scenario;
+  j["monte_carlo"] = a.monte_carlo;
+  j["seed"] = a.seed;
+  j["vary"] = a.vary;
+  j["ok"] = rep.ok;
+  j["dlcc_kg"] = sum["metrics"].contains("dlcc_kg") ? sum["metrics"]["dlcc_kg"] : nlohmann::json(nullptr);
+  j["status_counts"] = sum["status_counts"];
+  j["runs_csv"] = rep.runs_csv;
+  j["summary"] = rep.summary_json;
+  j["wall_time"] = rep.wall_time_s;
+  print_json(j);
+  if (rep.ok == 0 && !rep.first_refusal.empty())
+    throw InputError(ErrorKind::bad_file, fmt::format("every draw was refused; the first: {}", rep.first_refusal));
+}
+
 void run_dlcc(const DlccArgs& a) {
   // Everything the command line says is checked before the scenario is read and anything runs.
   DlccOptions o;
@@ -306,6 +382,11 @@ void run_dlcc(const DlccArgs& a) {
     o.window_end_s = w[1];
   }
   if (const std::string bad = check_dlcc_options(o); !bad.empty()) throw InputError(ErrorKind::usage, "--" + bad);
+
+  if (a.monte_carlo > 0 || !a.vary.empty()) {
+    run_monte_carlo(a, o, criterion);
+    return;
+  }
 
   Scenario sc = load_scenario(a.scenario, a.sets);
   o.criterion = criterion ? *criterion : default_criterion(sc);
@@ -390,6 +471,13 @@ void register_dlcc(CLI::App& app) {
       ->allow_extra_args(false);
   cmd->add_option("--compare", a->compare, "comma-separated laws, e.g. smc,bl_smc,ismc,ctc,pd: one DLCC each");
   cmd->add_flag("--table", a->table, "with --compare: print the table on stdout instead of the JSON");
+  cmd->add_option("--monte-carlo", a->monte_carlo,
+                  "the DLCC of N random draws of the scenario (--vary), into --out DIR as a sweep (docs/sweeps.md)");
+  cmd->add_option("--vary", a->vary,
+                  "with --monte-carlo: KEY={uniform: [a, b]} (normal, lognormal, log_uniform; per_joint: true), "
+                  "repeatable")
+      ->allow_extra_args(false);
+  cmd->add_option("--seed", a->seed, "with --monte-carlo: the seed of the draws")->capture_default_str();
   cmd->callback([a] { run_dlcc(*a); });
 }
 

@@ -265,13 +265,7 @@ SweepReport run_sweep(const SweepSpec& spec, const SweepOptions& o, const MpiSes
   // What every run shares must load before the folder is touched; a run whose own values are refused is
   // recorded as refused (and a sweep in which every run is refused is an error, see cmd_sweep).
   const int dof = parse_scenario(text, spec.scenario_path, base, common).dof();
-  std::vector<std::string> print_texts{text};
-  {
-    std::ifstream in(spec.source, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    print_texts.push_back(ss.str());
-  }
+  std::vector<std::string> print_texts{text, spec.canonical()};
   for (const std::string& s : o.sets) print_texts.push_back(s);
   const std::string print = fingerprint(print_texts);
   const fs::path out(o.out);

@@ -246,7 +246,14 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& source, c
   s.dlcc.threads = 1;
   if (const auto f = root.get("dlcc")) {
     if (s.measure != SweepMeasure::dlcc) f->fail("no dlcc options without measure: dlcc", "dlcc options");
-    f->expect_keys({"criterion", "bound", "step", "tolerance", "max", "extra_steps"}, "a mapping of DLCC options");
+    f->expect_keys({"criterion", "bound", "step", "tolerance", "max", "extra_steps", "window", "from_path_start"},
+                   "a mapping of DLCC options");
+    if (const auto w = f->get("window")) {
+      const std::vector<double> v = w->numbers(2);
+      s.dlcc.window_start_s = v[0];
+      s.dlcc.window_end_s = v[1];
+    }
+    if (const auto v = f->get("from_path_start")) s.dlcc.from_path_start = v->boolean();
     if (const auto c = f->get("criterion")) {
       (void)parse_criterion(c->choice({"ptp", "tracking"}), s.dlcc.criterion);
       s.dlcc_criterion_given = true;
@@ -272,6 +279,34 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& source, c
     root.fail(fmt::format("at most {} runs in all", kMaxRuns), fmt::format("{} grid points x {} runs",
                                                                             s.grid_points(), s.draws));
   return s;
+}
+
+std::string SweepSpec::canonical() const {
+  std::string t = fmt::format("scenario={}\nseed={}\ndraws={}\n", scenario_path, seed, draws);
+  for (const std::string& f : fixed) t += "set " + f + "\n";
+  for (const SweepGridAxis& g : grid) {
+    t += "grid " + g.key;
+    for (const std::string& v : g.values) t += " | " + v;
+    t += "\n";
+  }
+  for (const SweepRandomAxis& r : random)
+    t += fmt::format("random {} {} {} {} {}\n", r.key, to_string(r.distribution), yaml::format_number(r.a),
+                     yaml::format_number(r.b), r.per_joint);
+  t += fmt::format("traces={}\nmeasure={}\n", traces, measure == SweepMeasure::dlcc ? "dlcc" : "simulate");
+  if (measure == SweepMeasure::dlcc)
+    t += fmt::format("dlcc {} {} {} {} {} {} {} {} {} {} {}\n", dlcc_criterion_given, to_string(dlcc.criterion),
+                     dlcc_bound_given, yaml::format_number(dlcc.bound_m), yaml::format_number(dlcc.step_kg),
+                     yaml::format_number(dlcc.tolerance_kg), yaml::format_number(dlcc.max_kg), dlcc.extra_steps,
+                     yaml::format_number(dlcc.window_start_s),
+                     std::isfinite(dlcc.window_end_s) ? yaml::format_number(dlcc.window_end_s) : std::string("inf"),
+                     dlcc.from_path_start);
+  return t;
+}
+
+SweepRandomAxis parse_random_axis(const std::string& key, const std::string& text, const std::string& source) {
+  const yaml::Field f = yaml::parse(text, source);
+  check_key(f, key);
+  return random_axis(key, f);
 }
 
 SweepSpec load_sweep_spec(const std::string& path) {

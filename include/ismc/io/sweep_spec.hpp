@@ -75,6 +75,8 @@ struct SweepSpec {
   /// without `criterion` (and `bound`) each run's scenario decides (default_criterion, default_bound_m).
   DlccOptions dlcc;
   bool dlcc_criterion_given = false, dlcc_bound_given = false;
+  /// The DLCC window's start is the scenario's start (default) unless given; window_end_s and from_path_start
+  /// are those of DlccOptions.
 
   /// Number of grid points (1 without a grid).
   std::size_t grid_points() const noexcept;
@@ -88,7 +90,14 @@ struct SweepSpec {
   double draw(std::size_t run, std::size_t axis, int joint) const noexcept;
   /// The overrides of run `run`: fixed first, then "key=value" for each swept key.
   std::vector<std::string> overrides(std::size_t run, int dof) const;
+  /// Everything that decides the runs, as one text (the scenario path, seed, counts, axes, measure): two specs
+  /// with the same text make the same runs.
+  std::string canonical() const;
 };
+
+/// One random axis from the text of its distribution ("{uniform: [0.7, 1.3], per_joint: true}"), as a spec's
+/// `random` member reads it; `source` names the option in a refusal.
+SweepRandomAxis parse_random_axis(const std::string& key, const std::string& text, const std::string& source);
 
 /// Reads a spec file; the scenario path is resolved against the spec's folder.
 SweepSpec load_sweep_spec(const std::string& path);
