@@ -320,7 +320,7 @@ void run_dlcc(const DlccArgs& a) {
     j["scenario"] = sc.name;
     j["source"] = sc.source;
     j["controller"] = name;
-    j["payload"] = {{"plant", "varied"}, {"nominal", sc.nominal_payload.mass}};
+    j["payload"] = {{"plant", "varied"}, {"nominal", sc.nominal_payload().mass}};
     j.update(search_json(s, o));
     csv_rows(csv, name, "main", s.main);
     if (s.on_path) csv_rows(csv, name, "from_path_start", *s.on_path);

@@ -724,7 +724,7 @@ void resolve_estimators(Scenario& sc) {
   if (!s.accel_max_given) {
     s.accel_max = levant_a;
     for (int i = 0; i < n; ++i)
-      levant_a(i) = std::max(levant_a(i), rule.drive_bound(sc.robot.links[static_cast<std::size_t>(i)], quantum(i), T));
+      levant_a(i) = std::max(levant_a(i), rule.drive_bound(sc.nominal_robot.links[static_cast<std::size_t>(i)], quantum(i), T));
   }
   if (!s.levant_L_given)
     s.levant_L = s.levant_order == 1 ? rule.levant_L1(levant_a) : rule.levant_L2(levant_a, jerk_max);
@@ -739,9 +739,36 @@ void resolve_estimators(Scenario& sc) {
   }
 }
 
+/// plant.perturb: per-link factors and the motors' time constant that make the simulated arm differ from the
+/// controller's model (a number is the same for every joint, as for the controller's keys).
+PlantPerturbation read_perturbation(const Node& node, const RobotDescription& model) {
+  node.keys({"mass_scale", "com_scale", "armature_tau_m"},
+            "a mapping of plant perturbations (mass_scale, com_scale, armature_tau_m)");
+  PlantPerturbation p;
+  const int n = model.dof();
+  const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
+  if (const Node m = node.child("mass_scale"); m.present())
+    p.mass_scale = checked_joints(m.field(), n, "a mass factor > 0", positive);
+  if (const Node c = node.child("com_scale"); c.present())
+    p.com_scale = checked_joints(c.field(), n, "a finite centre-of-mass factor", [](double v) { return std::isfinite(v); });
+  if (const Node t = node.child("armature_tau_m"); t.present()) {
+    p.armature_tau_m = checked_joints(t.field(), n, "a motor time constant > 0 s", positive);
+    for (int i = 0; i < n; ++i)
+      if (!model.links[static_cast<std::size_t>(i)].has_motor())
+        t.field().fail("a model whose every joint has a motor (u_s and w_nl of eq. (4.1)) to take its armature from",
+                       fmt::format("joint {} without a motor", i + 1));
+  }
+  if (const std::string e = check_perturbation(model, p); !e.empty()) {
+    // Not reached through the ranges above (they keep a physical link physical); named at the first key given.
+    for (const char* k : {"mass_scale", "com_scale", "armature_tau_m"})
+      if (const Node c = node.child(k); c.present()) c.field().fail("a physical plant", e);
+  }
+  return p;
+}
+
 void read_plant(const Node& top, const std::string& base_dir, Scenario& sc) {
   const Node plant = top.child("plant");
-  plant.keys({"model", "payload", "friction", "actuator_limits"}, "a mapping of plant settings");
+  plant.keys({"model", "payload", "friction", "actuator_limits", "perturb"}, "a mapping of plant settings");
   plant.require("a mapping with the plant's model");
   sc.robot = read_plant_model(plant.child("model"), base_dir, sc.model);
   const int n = sc.robot.dof();
@@ -751,6 +778,11 @@ void read_plant(const Node& top, const std::string& base_dir, Scenario& sc) {
   sc.robot.payload = read_payload(plant.child("payload"), sc.robot.payload);
   sc.friction = bool_or(plant.child("friction"), true);
   sc.actuator_limits = bool_or(plant.child("actuator_limits"), true);
+  // The controller's model is the model as given; the plant carries the perturbation (its payload is set by
+  // read_controller).
+  sc.nominal_robot = sc.robot;
+  const PlantPerturbation p = read_perturbation(plant.child("perturb"), sc.robot);
+  if (p.any()) sc.set_perturbation(p);
 }
 
 void read_controller(const Node& top, Scenario& sc) {
@@ -769,7 +801,7 @@ void read_controller(const Node& top, Scenario& sc) {
   });
   Payload<double> none;
   none.com = sc.robot.payload.com;
-  sc.nominal_payload = read_payload(ctl.child("nominal_payload"), none);
+  sc.nominal_robot.payload = read_payload(ctl.child("nominal_payload"), none);
 }
 
 /// The sim section (before the trajectory: the reference is sampled at its period); the duration if given.

@@ -185,7 +185,20 @@ nlohmann::json summary_json(const Scenario& sc, const ScenarioResult& r) {
   j["controller"] = to_string(sc.controller);
   j["model"] = sc.model;
   j["dof"] = sc.dof();
-  j["payload"] = {{"plant", sc.robot.payload.mass}, {"nominal", sc.nominal_payload.mass}};
+  j["payload"] = {{"plant", sc.robot.payload.mass}, {"nominal", sc.nominal_payload().mass}};
+  if (sc.perturb.any()) {
+    // plant.perturb, as given, and the armature it gives the plant (the controller keeps the model's).
+    nlohmann::json p = nlohmann::json::object();
+    if (sc.perturb.mass_scale.size() != 0) p["mass_scale"] = array(sc.perturb.mass_scale);
+    if (sc.perturb.com_scale.size() != 0) p["com_scale"] = array(sc.perturb.com_scale);
+    if (sc.perturb.armature_tau_m.size() != 0) {
+      p["armature_tau_m"] = array(sc.perturb.armature_tau_m);
+      Eigen::VectorXd a(sc.dof());
+      for (int i = 0; i < sc.dof(); ++i) a(i) = sc.robot.links[static_cast<std::size_t>(i)].armature;
+      p["plant_armature"] = array(a);
+    }
+    j["plant_perturbation"] = p;
+  }
   j["trajectory"] = sc.reference.type;
   j["duration"] = sc.duration_s;
   j["simulated_time"] = r.duration_s;

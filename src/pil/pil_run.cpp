@@ -242,7 +242,7 @@ void check_pil_scenario(const Scenario& sc) {
   if (sc.model != "iust6r")
     refuse(sc, fmt::format("plant.model: the firmware carries the built-in iust6r model as its nominal model, found '{}'",
                            sc.model));
-  if (sc.nominal_payload.mass != 0.0)
+  if (sc.nominal_payload().mass != 0.0)
     refuse(sc, "controller.nominal_payload: the firmware's model has no payload; use 0 (the plant may carry one)");
   const double rate = 1.0 / sc.period_s;
   if (std::abs(rate - std::round(rate)) > 1e-6 * rate || rate < 1.0 || rate > 5000.0)
@@ -364,7 +364,8 @@ PilResult run_pil(const Scenario& sc, const PilOptions& o, Trace* trace) {
   const Model<double, N> plant_model(sc.robot.params<N>());
   SimOptions<N> opt = sim_options<N>(sc);
   opt.sensors = SensorOptions<double, N>{};  // the target measures: counts go to it, angles come from the plant
-  const drive::AdcCalibration<float, N> cal = calibration(sc, plant_model);
+  // The board's calibration and model are the nominal arm's; the plant may carry plant.perturb.
+  const drive::AdcCalibration<float, N> cal = calibration(sc, Model<double, N>(sc.nominal_robot.params<N>()));
 
   PilResult res;
   res.velocity_cutoff_hz = sc.sensors.lowpass_hz;

@@ -84,6 +84,7 @@ Scenario with_payload_mass(const Scenario& sc, double kg) {
 Scenario without_armature(const Scenario& sc) {
   Scenario s = sc;
   for (LinkParams<double>& l : s.robot.links) l.armature = 0.0;
+  for (LinkParams<double>& l : s.nominal_robot.links) l.armature = 0.0;
   return s;
 }
 

@@ -336,8 +336,8 @@ void also_ours_item(Document& doc, const Results& r) {
       "uncertainty, as in the paper); the 6R SMC gains of Fig. 13 (not given in the paper); the DLCC search (scan, "
       "{}, the non-monotonic check) and its window.",
       sc.period_s * 1e3, integrator_text(sc), sensors_text(sc), friction_text(sc),
-      sc.nominal_payload.mass == 0.0 ? std::string("does not")
-                                     : fmt::format("carries {:g} kg of it", sc.nominal_payload.mass),
+      sc.nominal_payload().mass == 0.0 ? std::string("does not")
+                                     : fmt::format("carries {:g} kg of it", sc.nominal_payload().mass),
       resolve_threads(r.dlcc.at("ptp/ismc").options.threads) == 1 ? std::string("bisection")
                                                                   : std::string("P-section of the bracket")));
 }

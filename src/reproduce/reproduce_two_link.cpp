@@ -40,8 +40,8 @@ std::string plant_text(const Scenario& sc) {
                                              : fmt::format(" under gravity (up to {:.3g} N m on the path)", g);
   return fmt::format("the `{}` arm{}, the controller's model carrying {:g} kg of payload and the simulated arm "
                      "{:g} kg ({:.3g} kg that the controller does not know of), {}",
-                     sc.model, plane, sc.nominal_payload.mass, sc.robot.payload.mass,
-                     sc.robot.payload.mass - sc.nominal_payload.mass, sim_text(sc));
+                     sc.model, plane, sc.nominal_payload().mass, sc.robot.payload.mass,
+                     sc.robot.payload.mass - sc.nominal_payload().mass, sim_text(sc));
 }
 
 double extent(const std::vector<Vec3<double>>& path) {

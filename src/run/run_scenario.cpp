@@ -34,7 +34,7 @@ template <typename C> ScenarioResult run_with(const Scenario& sc, Trace* trace) 
   const auto* reference = std::get_if<JointTable<double, N>>(&sc.reference.table);
   if (reference == nullptr) throw std::logic_error("run_scenario: the scenario has no reference of its joint count");
   const Model<double, N> plant(sc.robot.params<N>());
-  const Model<double, N> nominal = plant.with_payload(sc.nominal_payload);
+  const Model<double, N> nominal(sc.nominal_robot.params<N>());  // the model without plant.perturb
   C controller(nominal, resolved_params<typename C::Params>(sc));
   const SimOptions<N> opt = sim_options<N>(sc);
   const char* bad = check_options(opt);

@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "ismc/core/errors.hpp"
+#include "ismc/dynamics/mass_matrix.hpp"
 #include "ismc/kinematics/forward_kinematics.hpp"
 #include "ismc/model/builtin.hpp"
 #include "ismc/model/data.hpp"
@@ -78,7 +79,7 @@ TEST(Scenario, ValidFileReadsEveryValue) {
   EXPECT_EQ(s.name, "t");
   EXPECT_EQ(s.dof(), 2);
   EXPECT_DOUBLE_EQ(s.robot.payload.mass, 0.6);
-  EXPECT_DOUBLE_EQ(s.nominal_payload.mass, 0.5);
+  EXPECT_DOUBLE_EQ(s.nominal_payload().mass, 0.5);
   EXPECT_EQ(s.controller, ControllerType::smc);
   ASSERT_EQ(s.controller_params.size(), 2u);
   EXPECT_EQ(s.controller_params[0].name, "lambda");  // descriptor-table order
@@ -100,7 +101,7 @@ TEST(Scenario, ValidFileReadsEveryValue) {
 
 TEST(Scenario, RefusesAnUnknownKey) {
   const std::string m = refusal(with("  payload: {mass: 0.6}\n", "  payload: {mass: 0.6}\n  mass: 3\n"));
-  EXPECT_HAS(m, "s.yaml:5: plant.mass: expected one of the keys model, payload, friction, actuator_limits, found "
+  EXPECT_HAS(m, "s.yaml:5: plant.mass: expected one of the keys model, payload, friction, actuator_limits, perturb, found "
                 "the unknown key 'mass'");
   const std::string top = refusal(kValid + "extra: 1\n");
   EXPECT_HAS(top, "s.yaml:19: extra: expected one of the keys name, description, plant, controller");
@@ -178,7 +179,7 @@ TEST(Scenario, RefusesABadControllerType) {
 
 TEST(Scenario, RefusesAnUnknownSetKey) {
   EXPECT_HAS(refusal(kValid, {"plant.mas=1"}), "--set plant.mas=1: plant.mas: expected one of the keys model, payload, "
-                                               "friction, actuator_limits (of plant), found the unknown key 'mas'");
+                                               "friction, actuator_limits, perturb (of plant), found the unknown key 'mas'");
   EXPECT_HAS(refusal(kValid, {"simm.period=1"}), "--set simm.period=1: simm.period: expected one of the keys name, "
                                                  "description, plant, controller, trajectory, sensors, sim, output (of "
                                                  "the top level), found the unknown key 'simm'");
@@ -329,9 +330,134 @@ TEST(Scenario, ModelFilesAreFoundBesideTheScenario) {
   std::filesystem::remove_all(dir);
 }
 
+std::string example(const char* name);
+
+// ---- plant.perturb ----------------------------------------------------------------------------------------
+
+/// The planar two-link arm's mass matrix in closed form (horizontal plane, Table 2's layout): links of length
+/// l = 1 m, centres lc_i from joint i, moments I_i about the centre, a point payload mp at the tip.
+Eigen::Matrix2d two_link_mass_matrix(const std::array<double, 2>& m, const std::array<double, 2>& lc,
+                                     const std::array<double, 2>& I, double mp, double q2) {
+  const double l1 = 1.0, l2 = 1.0, c = std::cos(q2);
+  Eigen::Matrix2d M;
+  M(1, 1) = m[1] * lc[1] * lc[1] + I[1] + mp * l2 * l2;
+  M(0, 1) = m[1] * (lc[1] * lc[1] + l1 * lc[1] * c) + I[1] + mp * (l2 * l2 + l1 * l2 * c);
+  M(0, 0) = m[0] * lc[0] * lc[0] + I[0] + m[1] * (l1 * l1 + lc[1] * lc[1] + 2 * l1 * lc[1] * c) + I[1] +
+            mp * (l1 * l1 + l2 * l2 + 2 * l1 * l2 * c);
+  M(1, 0) = M(0, 1);
+  return M;
+}
+
+Eigen::Matrix2d mass_matrix_of(const RobotDescription& robot, const VecN<double, 2>& q) {
+  const Model<double, 2> model(robot.params<2>());
+  Data<double, 2> data(model);
+  return mass_matrix(model, data, q);
+}
+
+TEST(ScenarioPerturbation, ThePlantsMassMatrixChangesAsTheClosedFormSaysAndTheControllersDoesNot) {
+  // Table 2: m = 2 kg, I = 0.166 kg m^2, lc = 0.5 m, i.e. the centre 0.5 m before the far end of each link (its
+  // offset in link frame i, which com_scale scales: lc = l - 0.5 com_scale).
+  const Scenario s = parse(with("  payload: {mass: 0.6}\n",
+                                "  payload: {mass: 0.6}\n  perturb: {mass_scale: [1.1, 0.8], com_scale: [1.2, 0.6]}\n"));
+  const VecN<double, 2> q(0.3, 0.7);
+  const Eigen::Matrix2d plant = two_link_mass_matrix({2.2, 1.6}, {1.0 - 0.6, 1.0 - 0.3}, {0.166 * 1.1, 0.166 * 0.8},
+                                                     0.6, q(1));
+  const Eigen::Matrix2d nominal = two_link_mass_matrix({2.0, 2.0}, {0.5, 0.5}, {0.166, 0.166}, 0.5, q(1));
+  EXPECT_LT((mass_matrix_of(s.robot, q) - plant).cwiseAbs().maxCoeff(), 1e-12) << mass_matrix_of(s.robot, q);
+  EXPECT_LT((mass_matrix_of(s.nominal_robot, q) - nominal).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_DOUBLE_EQ(s.robot.payload.mass, 0.6);
+  EXPECT_DOUBLE_EQ(s.nominal_payload().mass, 0.5);
+  EXPECT_EQ(s.perturb.mass_scale, Eigen::Vector2d(1.1, 0.8));
+  EXPECT_EQ(s.perturb.com_scale, Eigen::Vector2d(1.2, 0.6));
+  EXPECT_EQ(s.perturb.armature_tau_m.size(), 0);
+}
+
+TEST(ScenarioPerturbation, WithoutItThePlantIsTheControllersModel) {
+  for (const Scenario& s : {parse(kValid), parse(kValid, {"plant.perturb={mass_scale: 1, com_scale: [1, 1]}"})}) {
+    ASSERT_EQ(s.robot.links.size(), s.nominal_robot.links.size());
+    for (std::size_t i = 0; i < s.robot.links.size(); ++i) {
+      EXPECT_EQ(s.robot.links[i].mass, s.nominal_robot.links[i].mass);
+      EXPECT_EQ(s.robot.links[i].com, s.nominal_robot.links[i].com);
+      EXPECT_EQ(s.robot.links[i].inertia, s.nominal_robot.links[i].inertia);
+      EXPECT_EQ(s.robot.links[i].armature, s.nominal_robot.links[i].armature);
+    }
+  }
+  EXPECT_FALSE(parse(kValid).perturb.any());
+}
+
+TEST(ScenarioPerturbation, SetGivesAListOrOneValueForEveryLink) {
+  const Scenario one = parse(kValid, {"plant.perturb.mass_scale=1.2"});
+  const Scenario list = parse(kValid, {"plant.perturb.mass_scale=[1.1, 0.9]", "plant.perturb.com_scale=1.3"});
+  for (int i = 0; i < 2; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    EXPECT_DOUBLE_EQ(one.robot.links[k].mass, 2.0 * 1.2);
+    EXPECT_DOUBLE_EQ(one.robot.links[k].inertia(2, 2), 0.166 * 1.2);
+    EXPECT_DOUBLE_EQ(list.robot.links[k].mass, 2.0 * (i == 0 ? 1.1 : 0.9));
+    EXPECT_DOUBLE_EQ(list.robot.links[k].com.x(), -0.5 * 1.3);
+    EXPECT_DOUBLE_EQ(list.nominal_robot.links[k].mass, 2.0);
+    EXPECT_DOUBLE_EQ(list.nominal_robot.links[k].com.x(), -0.5);
+  }
+  // Scenario::set_perturbation does what the file does.
+  Scenario by_code = parse(kValid);
+  PlantPerturbation p;
+  p.mass_scale = Eigen::Vector2d(1.1, 0.9);
+  p.com_scale = Eigen::Vector2d::Constant(1.3);
+  by_code.set_perturbation(p);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(by_code.robot.links[k].mass, list.robot.links[k].mass);
+    EXPECT_EQ(by_code.robot.links[k].com, list.robot.links[k].com);
+  }
+  EXPECT_EQ(by_code.robot.payload.mass, 0.6);
+  p.mass_scale(1) = -1.0;
+  EXPECT_THROW(by_code.set_perturbation(p), std::invalid_argument);
+}
+
+TEST(ScenarioPerturbation, TheArmatureComesFromTheMotorsTimeConstant) {
+  // Table 4's stall torques and no-load speeds: armature_i = tau_m u_s,i / w_nl,i, in the plant only.
+  const double us[] = {114, 98, 382.2, 40.4, 40.4, 40.4}, wnl[] = {1.3, 1.04, 0.73, 0.9, 0.9, 0.9};
+  const Scenario s = load_scenario(example("iust6r_ptp"), {"plant.perturb.armature_tau_m=0.012"});
+  const Scenario per_joint =
+      load_scenario(example("iust6r_ptp"), {"plant.perturb.armature_tau_m=[0.005, 0.02, 0.01, 0.01, 0.01, 0.01]"});
+  for (std::size_t i = 0; i < 6; ++i) {
+    EXPECT_NEAR(s.robot.links[i].armature, 0.012 * us[i] / wnl[i], 1e-12) << i;
+    EXPECT_NEAR(s.nominal_robot.links[i].armature, 0.010 * us[i] / wnl[i], 1e-12) << i;  // docs/models.md's 10 ms
+  }
+  EXPECT_NEAR(per_joint.robot.links[0].armature, 0.005 * us[0] / wnl[0], 1e-12);
+  EXPECT_NEAR(per_joint.robot.links[1].armature, 0.02 * us[1] / wnl[1], 1e-12);
+  EXPECT_HAS(refusal(std::string("plant: {model: iust6r}\ncontroller: {type: ismc}\ntrajectory: {type: ptp}\n"),
+                     {"plant.perturb.armature_tau_m=0"}),
+             "plant.perturb.armature_tau_m: expected a motor time constant > 0 s, found 0");
+}
+
+TEST(ScenarioPerturbation, BadValuesAreRefusedNamingTheKey) {
+  const auto perturb = [](const std::string& p) {
+    return with("  payload: {mass: 0.6}\n", "  payload: {mass: 0.6}\n  perturb: " + p + "\n");
+  };
+  EXPECT_HAS(refusal(perturb("{mass_scale: 0}")), "s.yaml:5: plant.perturb.mass_scale: expected a mass factor > 0, found 0");
+  EXPECT_HAS(refusal(perturb("{mass_scale: [1, -0.5]}")),
+             "s.yaml:5: plant.perturb.mass_scale[1]: expected a mass factor > 0, found -0.5");
+  EXPECT_HAS(refusal(perturb("{mass_scale: [1, 1, 1]}")),
+             "s.yaml:5: plant.perturb.mass_scale: expected a list of 2 numbers, found a list of 3 elements");
+  EXPECT_HAS(refusal(perturb("{com_scale: .inf}")),
+             "s.yaml:5: plant.perturb.com_scale: expected a finite number, found .inf");
+  EXPECT_HAS(refusal(perturb("{mass: 2}")),
+             "s.yaml:5: plant.perturb.mass: expected one of the keys mass_scale, com_scale, armature_tau_m, found the "
+             "unknown key 'mass'");
+  // The two-link arm of Table 2 has no motors, so no armature from a time constant.
+  EXPECT_HAS(refusal(perturb("{armature_tau_m: 0.01}")),
+             "s.yaml:5: plant.perturb.armature_tau_m: expected a model whose every joint has a motor (u_s and w_nl of "
+             "eq. (4.1)) to take its armature from, found joint 1 without a motor");
+  EXPECT_HAS(refusal(kValid, {"plant.perturb.mass_scale=[1, nothing]"}),
+             "--set plant.perturb.mass_scale=[1, nothing]");
+  EXPECT_HAS(refusal(kValid, {"plant.perturb.masses=1"}),
+             "plant.perturb.masses: expected one of the keys mass_scale, com_scale, armature_tau_m (of plant.perturb), "
+             "found the unknown key 'masses'");
+}
+
 // ---- the shipped examples -----------------------------------------------------------------------------------
 
 std::string example(const char* name) { return std::string(ISMC_SOURCE_DIR) + "/examples/" + name + ".yaml"; }
+
 
 double param(const Scenario& s, const char* name, int joint) {
   for (const ControllerSetting& c : s.controller_params)
@@ -355,7 +481,7 @@ TEST(ScenarioExamples, TwoLinkExamplesHoldTheGainsOfSection61) {
   }
   // Table 2's m_p = 0.5 kg known to the controller, 0.1 kg more in the plant (Section 6.1's disturbance).
   for (const Scenario* s : {&smc, &ismc}) {
-    EXPECT_DOUBLE_EQ(s->nominal_payload.mass, 0.5);
+    EXPECT_DOUBLE_EQ(s->nominal_payload().mass, 0.5);
     EXPECT_DOUBLE_EQ(s->robot.payload.mass, 0.6);
   }
   // Same plant, path and run for both: only the controller differs.

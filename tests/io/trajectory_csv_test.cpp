@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "ismc/core/errors.hpp"
+#include "ismc/io/scenario.hpp"
 #include "ismc/sim/simulator.hpp"
 
 namespace ismc {
@@ -139,6 +140,25 @@ TEST_F(TrajectoryCsv, AFailedWriteLeavesNoFileAndNamesThePath) {
   }
   EXPECT_FALSE(fs::exists(p));
   EXPECT_TRUE(fs::is_empty(dir_));
+}
+
+TEST(SummaryJson, RecordsThePlantPerturbationOnlyWhenThereIsOne) {
+  const std::string text =
+      "plant: {model: two_link, payload: {mass: 0.6}}\ncontroller: {type: smc}\n"
+      "trajectory: {type: line, from: [1.5, 0, 0], to: [1.0, 0.5, 0], duration: 1}\nsim: {period: 0.001}\n";
+  const ScenarioResult r;
+  EXPECT_FALSE(summary_json(parse_scenario(text, "s.yaml", ".", {}), r).contains("plant_perturbation"));
+  const nlohmann::json j =
+      summary_json(parse_scenario(text, "s.yaml", ".", {"plant.perturb={mass_scale: [1.1, 0.9], com_scale: 1.3}"}), r);
+  ASSERT_TRUE(j.contains("plant_perturbation"));
+  EXPECT_EQ(j["plant_perturbation"]["mass_scale"], nlohmann::json::parse("[1.1, 0.9]"));
+  EXPECT_EQ(j["plant_perturbation"]["com_scale"], nlohmann::json::parse("[1.3, 1.3]"));
+  EXPECT_FALSE(j["plant_perturbation"].contains("armature_tau_m"));
+  // With a time constant, the plant's armature it gives: tau_m u_s / w_nl of Table 4 (joint 1: 114 N m, 1.3 rad/s).
+  const nlohmann::json a = summary_json(
+      load_scenario(std::string(ISMC_SOURCE_DIR) + "/examples/iust6r_ptp.yaml", {"plant.perturb.armature_tau_m=0.02"}), r);
+  EXPECT_EQ(a["plant_perturbation"]["armature_tau_m"].size(), 6u);
+  EXPECT_NEAR(a["plant_perturbation"]["plant_armature"][0].get<double>(), 0.02 * 114 / 1.3, 1e-12);
 }
 
 }  // namespace

@@ -2,7 +2,8 @@
 /// @file
 /// A scenario (docs/scenario-format.md): one closed-loop run described as a plant (model, true payload,
 /// friction, eq. (4.1) limits), a controller (a law of the registry, control/registry.hpp, its per-joint
-/// parameters and its nominal payload), a reference trajectory (built and checked when the scenario was made),
+/// parameters and its own model of the arm: the plant's model before plant.perturb, with its nominal payload),
+/// a reference trajectory (built and checked when the scenario was made),
 /// the sensor chain of Section 5.2, the simulation options and the output settings. Plain data: io/scenario.hpp
 /// reads one from a file, run/run.hpp runs it.
 
@@ -66,6 +67,26 @@ struct ScenarioDisturbance {
   Eigen::VectorXd constant, amplitude, frequency_hz;  ///< per joint (N m, N m, Hz)
 };
 
+/// plant.perturb (docs/scenario-format.md): how the simulated plant differs from the controller's model, link by
+/// link. An empty vector leaves that property as the model has it; all empty is no perturbation.
+struct PlantPerturbation {
+  Eigen::VectorXd mass_scale;      ///< per link, > 0: the mass and the inertia about the centre of mass times this
+  Eigen::VectorXd com_scale;       ///< per link, finite: the centre of mass (in link frame i) times this
+  /// per joint, s, > 0: the armature becomes tau_m u_s / w_nl (the motor's mechanical time constant times its
+  /// eq. (4.1) back-EMF damping, docs/models.md); every joint needs a motor
+  Eigen::VectorXd armature_tau_m;
+
+  bool any() const noexcept { return mass_scale.size() != 0 || com_scale.size() != 0 || armature_tau_m.size() != 0; }
+};
+
+/// The plant's links: model's with p applied (kinematics, motors, friction and payload as in model). p must fit
+/// the model (check_perturbation); throws std::invalid_argument naming the property and the joint otherwise.
+RobotDescription perturbed(const RobotDescription& model, const PlantPerturbation& p);
+
+/// What is wrong with p for model ("" if nothing): a length other than the model's joint count, a value out of
+/// its range, armature_tau_m on a joint without a motor, or a perturbed link that fails check_link().
+std::string check_perturbation(const RobotDescription& model, const PlantPerturbation& p);
+
 struct Scenario {
   std::string source;       ///< the file (or the name given to parse_scenario)
   std::string name;         ///< name, default the file's stem
@@ -73,14 +94,18 @@ struct Scenario {
 
   // plant
   std::string model;           ///< plant.model as given (built-in name, file, or "<embedded>")
-  RobotDescription robot;      ///< the plant's model, carrying the true payload
+  RobotDescription robot;      ///< the plant's model, carrying the true payload and plant.perturb
+  PlantPerturbation perturb;   ///< plant.perturb as given (applied to robot, not to nominal_robot)
   bool friction = true;        ///< viscous and Coulomb friction of the model's joints
   bool actuator_limits = true; ///< clip the command to eq. (4.1)
 
   // controller
   ControllerType controller = ControllerType::ismc;
   std::vector<ControllerSetting> controller_params;  ///< only those given; the rest keep their defaults
-  Payload<double> nominal_payload{};                 ///< the payload the controller's model assumes
+  /// The controller's model of the arm: the plant's model without plant.perturb, carrying the nominal payload
+  /// (controller.nominal_payload). Everything that builds a law's model (run_scenario, the DLCC search, the
+  /// processor-in-the-loop twin) builds it from this.
+  RobotDescription nominal_robot;
 
   // trajectory and initial state
   ScenarioReference reference;
@@ -102,6 +127,11 @@ struct Scenario {
   bool trajectory_csv = true; ///< output.trajectory_csv
 
   int dof() const noexcept { return robot.dof(); }
+  /// The payload the controller's model assumes.
+  const Payload<double>& nominal_payload() const noexcept { return nominal_robot.payload; }
+  /// Sets plant.perturb: robot becomes nominal_robot's links with p applied, keeping the plant's payload.
+  /// Throws std::invalid_argument (check_perturbation's text) if p does not fit.
+  void set_perturbation(const PlantPerturbation& p);
   /// Number of samples a complete run has: ceil(duration / period) + 1.
   long expected_samples() const noexcept;
 };
