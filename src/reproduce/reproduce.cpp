@@ -13,6 +13,7 @@
 #include "ismc/core/errors.hpp"
 #include "ismc/run/parallel.hpp"
 #include "reproduce_internal.hpp"
+#include "reproduce_sure.hpp"
 
 namespace ismc {
 
@@ -212,12 +213,13 @@ void run_board(Results& r, int threads, bool progress) {
   r.board_s = seconds_since(t0);
 }
 
-void compute(Results& r, int threads, bool progress) {
+void compute(Results& r, SureResults& sure, int threads, bool progress) {
   const auto t0 = Clock::now();
   r.threads = threads;
   run_first_round(r, threads, progress);
   run_at_capacity(r, threads, progress);
   run_board(r, threads, progress);
+  compute_sure(sure, r, threads, progress);
   r.compute_s = seconds_since(t0);
 }
 
@@ -267,7 +269,8 @@ ReproduceSummary reproduce_paper(const ReproduceOptions& options) {
 
   report::StagedDirectory out(options.out);
   const int threads = resolve_threads(options.threads);
-  compute(r, threads, options.progress);
+  SureResults sure;
+  compute(r, sure, threads, options.progress);
   check_interrupted();
 
   Context ctx;
@@ -281,6 +284,7 @@ ReproduceSummary reproduce_paper(const ReproduceOptions& options) {
   section_dlcc_table(ctx, r);
   section_differences(ctx, r);
   section_board(ctx, r);
+  section_sure(ctx, r, sure);
   check_interrupted();
 
   const auto t_fig = Clock::now();

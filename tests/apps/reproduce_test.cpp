@@ -402,6 +402,120 @@ void TheBoardSensingGridIsWholeAndItsFlagsAgree() {
   EXPECT_GT(holds + fails, 0);  // the ideal and difference sensing run in every build
 }
 
+/// Section 8.1: the grid of Table 3 readings is whole, each complete reading's distance is what its six ratios
+/// say, and the closest reading, re-run through `ismc simulate` with its overrides, gives the distance reported.
+void TheTable3ReadingsAreWholeAndTheClosestReRuns() {
+  EXPECT_NE(md_.find("## 8. How sure are these numbers"), std::string::npos);
+  EXPECT_NE(md_.find("### 8.1 Table 3 over the unknown readings"), std::string::npos);
+  const std::vector<std::vector<std::string>> csv = parse_csv(slurp(dir_ / "data/sure_table3_readings.csv"));
+  ASSERT_GT(csv.size(), 2u);
+  const std::vector<std::string>& h = csv[0];
+  const auto col = [&h](const std::string& name) {
+    const auto it = std::find(h.begin(), h.end(), name);
+    EXPECT_NE(it, h.end()) << name;
+    return static_cast<std::size_t>(it - h.begin());
+  };
+  // Every combination of the axes once.
+  std::set<std::string> axes[5], combos;
+  const char* axis_names[5] = {"centre_m", "radius_m", "revolution_s", "sample_ms", "sensing"};
+  for (std::size_t i = 1; i < csv.size(); ++i) {
+    std::string key;
+    for (int a = 0; a < 5; ++a) {
+      axes[a].insert(csv[i][col(axis_names[a])]);
+      key += csv[i][col(axis_names[a])] + "|";
+    }
+    EXPECT_TRUE(combos.insert(key).second) << "row " << i << " twice";
+  }
+  std::size_t product = 1;
+  for (const auto& a : axes) product *= a.size();
+  EXPECT_EQ(csv.size() - 1, product);
+  EXPECT_EQ(axes[4].size(), 2u);  // ideal and the board's sensing
+
+  // The paper's Table 3 (published values) in the order of the ratio columns.
+  const double paper[6] = {127.1296, 51.5406, 0.0054, 6.8886, 3.3870, 0.0023};
+  const char* values[6] = {"smc_max_u1_Nm", "smc_max_u2_Nm", "smc_max_error_m",
+                           "ismc_max_u1_Nm", "ismc_max_u2_Nm", "ismc_max_error_m"};
+  const char* ratios[6] = {"ratio_smc_u1", "ratio_smc_u2", "ratio_smc_error",
+                           "ratio_ismc_u1", "ratio_ismc_u2", "ratio_ismc_error"};
+  std::size_t best = 0;
+  double best_distance = INFINITY;
+  int complete = 0;
+  for (std::size_t i = 1; i < csv.size(); ++i) {
+    const std::vector<std::string>& row = csv[i];
+    if (row[col("smc_status")] != "ok" || row[col("ismc_status")] != "ok") {
+      EXPECT_EQ(row[col("distance")], "") << "row " << i;
+      continue;
+    }
+    ++complete;
+    double d = 0.0;
+    for (int k = 0; k < 6; ++k) {
+      const double v = std::stod(row[col(values[k])]), r = std::stod(row[col(ratios[k])]);
+      EXPECT_NEAR(r, v / paper[k], 1e-12 * r) << "row " << i << " " << ratios[k];
+      d = std::max(d, std::abs(r - 1.0));
+    }
+    const double distance = std::stod(row[col("distance")]);
+    EXPECT_NEAR(distance, d, 1e-12 * d) << "row " << i;
+    EXPECT_EQ(row[col("all_within_10_percent")], distance <= 0.10 ? "yes" : "no") << "row " << i;
+    if (distance < best_distance) best_distance = distance, best = i;
+  }
+  ASSERT_GT(complete, 0);
+  const std::vector<std::string>& row = csv[best];
+  EXPECT_NE(md_.find("(reading " + row[col("reading")] + " of the CSV)"), std::string::npos) << row[col("reading")];
+
+  // The closest reading again, through the program a user runs.
+  std::vector<std::string> overrides;
+  {
+    const std::string all = row[col("overrides")];
+    std::size_t at = 0;
+    while (at <= all.size()) {
+      const std::size_t next = std::min(all.find("; ", at), all.size());
+      overrides.push_back(all.substr(at, next - at));
+      at = next + 2;
+    }
+  }
+  const double motion_end = std::stod(row[col("motion_end_s")]);
+  const fs::path tmp = base_ / "sure";
+  fs::create_directories(tmp);
+  const char* files[2] = {"two_link_table3_smc.yaml", "two_link_table3_ismc.yaml"};
+  double ours[6];
+  for (int k = 0; k < 2; ++k) {
+    const fs::path out = tmp / std::to_string(k);
+    std::vector<std::string> args = {"simulate", (fs::path(ISMC_SOURCE_DIR) / "examples" / files[k]).string(), "--out",
+                                     out.string()};
+    for (const std::string& o : overrides) {
+      args.push_back("--set");
+      args.push_back(o);
+    }
+    const Proc p = run_ismc(args, tmp);
+    ASSERT_EQ(p.code, 0) << p.err;
+    const nlohmann::json s = nlohmann::json::parse(slurp(out / "summary.json"));
+    ours[3 * k] = s.at("max_abs_torque")[0].get<double>();
+    ours[3 * k + 1] = s.at("max_abs_torque")[1].get<double>();
+    // The largest tool error over the motion, from trajectory.csv.
+    const std::vector<std::vector<std::string>> tr = parse_csv(slurp(out / "trajectory.csv"));
+    ASSERT_GT(tr.size(), 2u);
+    const auto c = [&tr](const std::string& name) {
+      return static_cast<std::size_t>(std::find(tr[0].begin(), tr[0].end(), name) - tr[0].begin());
+    };
+    double worst = 0.0;
+    for (std::size_t i = 1; i < tr.size() && std::stod(tr[i][c("t")]) <= motion_end + 1e-9; ++i) {
+      double e2 = 0.0;
+      for (const char* a : {"x", "y", "z"}) {
+        const double d = std::stod(tr[i][c(std::string("ee_") + a)]) - std::stod(tr[i][c(std::string("ee_") + a + "_des")]);
+        e2 += d * d;
+      }
+      worst = std::max(worst, std::sqrt(e2));
+    }
+    ours[3 * k + 2] = worst;
+  }
+  double d = 0.0;
+  for (int k = 0; k < 6; ++k) {
+    EXPECT_NEAR(ours[k], std::stod(row[col(values[k])]), 1e-12 * ours[k]) << values[k];
+    d = std::max(d, std::abs(ours[k] / paper[k] - 1.0));
+  }
+  EXPECT_NEAR(d, best_distance, 1e-12 * d);
+}
+
 TEST(ReproduceReport, FullRunWritesAConsistentReport) {
   base_ = fs::temp_directory_path() / ("ismc_reproduce_" + std::to_string(::getpid()));
   fs::remove_all(base_);
@@ -437,6 +551,10 @@ TEST(ReproduceReport, FullRunWritesAConsistentReport) {
   {
     SCOPED_TRACE("TheBoardSensingGridIsWholeAndItsFlagsAgree");
     TheBoardSensingGridIsWholeAndItsFlagsAgree();
+  }
+  {
+    SCOPED_TRACE("TheTable3ReadingsAreWholeAndTheClosestReRuns");
+    TheTable3ReadingsAreWholeAndTheClosestReRuns();
   }
   fs::remove_all(base_);
 }
