@@ -9,9 +9,12 @@
 #include <cstdio>
 #include <limits>
 #include <span>
+#include <type_traits>
+#include <variant>
 
 #include <fmt/format.h>
 
+#include "ismc/dynamics/bias.hpp"
 #include "ismc/run/parallel.hpp"
 
 namespace ismc::reproduce {
@@ -68,6 +71,21 @@ double max_error_until(const Trace& trace, double t_end) {
     worst = std::max(worst, std::sqrt((x[i] - xd[i]) * (x[i] - xd[i]) + (y[i] - yd[i]) * (y[i] - yd[i]) +
                                       (z[i] - zd[i]) * (z[i] - zd[i])));
   return worst;
+}
+
+/// Largest |g_i(q_d)| over the reference of a two-joint scenario (N m); NaN for another joint count.
+double max_gravity_on_path(const Scenario& sc) {
+  if (sc.dof() != 2) return std::nan("");
+  const Model<double, 2> arm(sc.robot.params<2>());
+  Data<double, 2> data(arm);
+  double g = 0.0;
+  std::visit(
+      [&](const auto& table) {
+        if constexpr (std::is_same_v<std::decay_t<decltype(table)>, JointTable<double, 2>>)
+          for (const auto& row : table.rows()) g = std::max(g, gravity(arm, data, row.ref.q).cwiseAbs().maxCoeff());
+      },
+      sc.reference.table);
+  return g;
 }
 
 /// The six ratios and the distance of a pair of runs (NaN distance unless both are complete).
@@ -343,21 +361,28 @@ void table3_readings(Context& ctx, const Results& r, const Table3Sweep& sw) {
   doc.heading(3, "8.1 Table 3 over the unknown readings");
   std::string sensing;
   for (std::size_t s = 0; s < kSensingsN; ++s)
-    sensing += fmt::format("{}{} (`{}`)", s ? " and " : "", kSensings[s].label, kSensings[s].override_text);
+    sensing += fmt::format("{}{} sensing (`{}`)", s ? " or " : "", kSensings[s].label, kSensings[s].override_text);
   const double example_end = motion_end_s(r.tl_smc_file);
+  const double g = max_gravity_on_path(r.tl_smc_file);
+  const std::string direction =
+      g <= 1e-9 ? std::string("no gravity torque acts on the examples' path, the arm moving in a horizontal plane, "
+                              "so M, c and g do not depend on q1 and only the centre's distance matters, not its "
+                              "direction")
+                : fmt::format("the centre's direction is not swept, although gravity (up to {:.3g} N m on the "
+                              "examples' path) makes it matter",
+                              g);
   doc.paragraph(fmt::format(
       "Table 3 (section 2) depends on readings the paper does not print: the path of Fig. 8, the sample period "
       "and the sensing. Here both examples (`{}`, `{}`) run over a grid of them: the circle's centre on the base's "
-      "x axis at {} from the base (in the horizontal plane of Table 2's arm the dynamics do not depend on q1, so "
-      "only the centre's distance matters), radius {}, one revolution at full speed in {} with {:g} s ramps of the "
-      "angular speed at each end and {:g} s at rest after it, sample period {}, and {} sensing. That is {} readings "
+      "x axis at {} from the base ({}), radius {}, one revolution at full speed in {} with {:g} s ramps of the "
+      "angular speed at each end and {:g} s at rest after it, sample period {}, and {}. That is {} readings "
       "and {} runs, which took {:.1f} s on {} worker threads. Each reading is the example file read with its "
       "overrides (`ismc simulate FILE --set KEY=VALUE`, listed per reading in the CSV). The maximum error is taken "
       "over the motion, from t = 0 to the end of the reference's motion ({:g} s in the examples; the whole-run "
       "maximum is in the CSV too). The distance of a reading to the paper is the largest of |ours / paper - 1| "
       "over Table 3's six numbers.",
       fs::path(r.tl_smc_file.source).filename().string(), fs::path(r.tl_ismc_file.source).filename().string(),
-      list_of(kCentres_m, kCentresN, 1.0, "m"), list_of(kRadii_m, kRadiiN, 1.0, "m"),
+      list_of(kCentres_m, kCentresN, 1.0, "m"), direction, list_of(kRadii_m, kRadiiN, 1.0, "m"),
       list_of(kRevolutions_s, kRevolutionsN, 1.0, "s"), kRamp_s, kRest_s, list_of(kSamples_s, kSamplesN, 1e3, "ms"),
       sensing, sw.readings.size(), 2 * sw.readings.size(), sw.seconds, r.threads, example_end));
 
