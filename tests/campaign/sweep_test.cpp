@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "ismc/analysis/dlcc.hpp"
 #include "ismc/core/errors.hpp"
 #include "ismc/io/scenario.hpp"
 #include "ismc/run/run.hpp"
@@ -212,6 +213,47 @@ TEST(Sweep, ARunTheReaderRefusesIsARowWithItsStatusAndTheOthersRun) {
   EXPECT_GT(refused, 0u);
   EXPECT_EQ(r.ok, 10u - refused);
   EXPECT_NE(r.first_refusal.find("plant.payload.mass"), std::string::npos) << r.first_refusal;
+}
+
+}  // namespace
+}  // namespace ismc
+
+namespace ismc {
+namespace {
+
+TEST(Sweep, MeasureDlccGivesEachDrawTheCapacityOfItsOwnSearch) {
+  const fs::path d = scratch("dlcc");
+  const fs::path spec = d / "spec.yaml";
+  std::ofstream(spec) << "scenario: " << ISMC_SOURCE_DIR << "/examples/two_link_table3_ismc.yaml\n"
+                      << "seed: 9\nruns: 3\nset: [sim.duration=2, output.trajectory_csv=false]\nmeasure: dlcc\n"
+                      << "dlcc: {criterion: tracking, step: 2, tolerance: 0.05, max: 100}\n"
+                      << "random: {plant.perturb.mass_scale: {uniform: [0.7, 1.3], per_joint: true}}\n";
+  const SweepReport r = sweep(spec, d / "out", 2);
+  ASSERT_EQ(r.ok, 3u);
+  const auto rows = rows_of(slurp(r.runs_csv));
+  ASSERT_EQ(rows.size(), 4u);
+  const std::vector<std::string>& head = rows[0];
+  const std::vector<std::string>& row = rows[2];
+  const Scenario sc = load_scenario(
+      ISMC_SOURCE_DIR "/examples/two_link_table3_ismc.yaml",
+      {"sim.duration=2", "output.trajectory_csv=false",
+       "plant.perturb.mass_scale=[" + row[column(head, "plant.perturb.mass_scale_1")] + ", " +
+           row[column(head, "plant.perturb.mass_scale_2")] + "]"});
+  DlccOptions o;
+  o.criterion = DlccCriterion::tracking;
+  o.bound_m = default_bound_m(o.criterion);
+  o.step_kg = 2.0;
+  o.tolerance_kg = 0.05;
+  o.max_kg = 100.0;
+  o.threads = 1;
+  const DlccResult direct = find_dlcc(sc, o);
+  EXPECT_EQ(std::stod(row[column(head, "dlcc_kg")]), direct.dlcc_kg);
+  EXPECT_EQ(std::stoi(row[column(head, "iterations")]), direct.iterations);
+  EXPECT_EQ(row[column(head, "binding")], to_string(direct.binding.constraint));
+  EXPECT_EQ(row[column(head, "bracketed")], "1");
+  // The drawn plants differ, and so do their capacities.
+  EXPECT_NE(rows[1][column(head, "plant.perturb.mass_scale_1")], rows[2][column(head, "plant.perturb.mass_scale_1")]);
+  EXPECT_NE(rows[1][column(head, "dlcc_kg")], rows[2][column(head, "dlcc_kg")]);
 }
 
 }  // namespace
