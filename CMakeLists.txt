@@ -31,6 +31,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(TBB REQUIRED)
+find_package(NLopt REQUIRED)  # derivative-free optimisers of `ismc tune` (campaign/tune.hpp)
 
 # Header-only core: model, kinematics, dynamics, control. Usable on the host and the microcontroller.
 add_library(ismc_core INTERFACE)
@@ -42,6 +43,7 @@ file(GLOB_RECURSE ISMC_HOST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 add_library(ismc_host STATIC ${ISMC_HOST_SOURCES})
 target_link_libraries(ismc_host PUBLIC ismc_core yaml-cpp nlohmann_json::nlohmann_json fmt::fmt)
 target_link_libraries(ismc_host PRIVATE TBB::tbb)  # the host's thread pool (run/parallel.hpp)
+target_link_libraries(ismc_host PRIVATE NLopt::nlopt)  # gain design (src/campaign/tune.cpp)
 target_compile_options(ismc_host PRIVATE ${ISMC_WARNINGS})
 # The double dynamics and kinematics kernels are compiled once, in the library (src/dynamics/kernels_<N>.cpp,
 # one joint count per file); everything that links it calls them instead of compiling them again.

@@ -12,5 +12,6 @@ void register_compare(CLI::App& app);
 void register_dlcc(CLI::App& app);
 void register_reproduce(CLI::App& app);
 void register_pil(CLI::App& app);
+void register_tune(CLI::App& app);
 
 }  // namespace ismc::app

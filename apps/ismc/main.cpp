@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   ismc::app::register_dlcc(app);
   ismc::app::register_reproduce(app);
   ismc::app::register_pil(app);
+  ismc::app::register_tune(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
