@@ -21,6 +21,7 @@
 #include "ismc/core/errors.hpp"
 #include "ismc/io/scenario.hpp"
 #include "ismc/io/scenario_rewrite.hpp"
+#include "ismc/io/sweep_spec.hpp"
 #include "ismc/io/trajectory_csv.hpp"
 #include "ismc/io/yaml_util.hpp"
 
@@ -43,6 +44,7 @@ struct TuneArgs {
   std::string aggregate = "worst";
   int threads = 0;
   std::vector<std::string> sets;
+  std::string over;
   std::string criterion;
   std::optional<double> bound;
 };
@@ -146,6 +148,28 @@ void run_tune(const TuneArgs& a) {
   if (const std::string bad = check_tune_options(sc, o); !bad.empty()) throw InputError(ErrorKind::usage, "--" + bad);
   const std::vector<TuneVariable> vars = tune_variables(sc, o);  // refuses unknown parameters and joints
 
+  // The Monte Carlo set: the scenario with each run's overrides of the sweep spec (io/sweep_spec.hpp).
+  std::vector<Scenario> set;
+  if (!a.over.empty()) {
+    const SweepSpec spec = load_sweep_spec(a.over);
+    std::error_code eq_ec;
+    if (!std::filesystem::equivalent(spec.scenario_path, a.scenario, eq_ec))
+      throw InputError(ErrorKind::usage,
+                       fmt::format("--over {}: expected a spec of the tuned scenario {}, found one of {}", a.over,
+                                   a.scenario, spec.scenario_path));
+    for (const std::string& key : spec.keys())
+      for (const TuneVariable& v : vars)
+        if (key == "controller." + v.param)
+          throw InputError(ErrorKind::usage,
+                           fmt::format("--over {}: expected no axis on a tuned parameter, found {}", a.over, key));
+    set.reserve(spec.run_count());
+    for (std::size_t run = 0; run < spec.run_count(); ++run) {
+      std::vector<std::string> ov = a.sets;
+      for (const std::string& x : spec.overrides(run, sc.dof())) ov.push_back(x);
+      set.push_back(load_scenario(a.scenario, ov));
+    }
+  }
+
   const std::string dir = a.out;
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
@@ -157,7 +181,7 @@ void run_tune(const TuneArgs& a) {
   TuneResult r;
   {
     bool dirty = false;
-    r = tune(sc, {}, o, progress_fn(dirty));
+    r = tune(sc, set, o, progress_fn(dirty));
     if (dirty) std::fputs("\r\033[K", stderr);
   }
 
@@ -174,9 +198,11 @@ void run_tune(const TuneArgs& a) {
   j["max_evals"] = o.max_evals;
   j["evals"] = r.history.size();
   j["nlopt_result"] = r.nlopt_result;
-  j["aggregate"] = to_string(o.aggregate);
-  j["set_size"] = r.set_size;
+  j["set"] = set.empty() ? nlohmann::json(nullptr)
+                         : nlohmann::json{{"spec", a.over}, {"runs", set.size()}, {"aggregate", to_string(o.aggregate)}};
   const TuneEval& start = r.history.front();
+  // The metrics of the scenario itself (with a set, the evaluations' runs are the set's).
+  const ScenarioResult start_run = set.empty() ? start.nominal : run_scenario(sc);
   const TuneEval* best = r.best >= 0 ? &r.history[static_cast<std::size_t>(r.best)] : nullptr;
   nlohmann::json vj = nlohmann::json::array();
   for (std::size_t i = 0; i < vars.size(); ++i) {
@@ -194,8 +220,8 @@ void run_tune(const TuneArgs& a) {
                   {"best", best ? num(best->constraints[b]) : nlohmann::json(nullptr)}});
   j["budgets"] = std::move(bj);
   j["start"] = {{"eval", 0}, {"objective", num(start.objective)}, {"feasible", start.feasible},
-                {"status", start.status}, {"metrics", start.nominal.samples > 0 ? metrics_json(sc, start.nominal)
-                                                                                 : nlohmann::json(nullptr)}};
+                {"status", start.status}, {"metrics", start_run.samples > 0 ? metrics_json(sc, start_run)
+                                                                               : nlohmann::json(nullptr)}};
   const std::string history = tune_history_csv(r);
   const std::string history_path = (d / "history.csv").string();
   const std::string result_path = (d / "result.json").string();
@@ -225,7 +251,7 @@ void run_tune(const TuneArgs& a) {
   const std::string tuned_text = rewrite_scenario_yaml(a.scenario, overrides, dir, comment);
   const Scenario tuned = parse_scenario(tuned_text, tuned_path, dir);
   const ScenarioResult rerun = run_scenario(tuned);
-  if (!same_run(rerun, best->nominal))
+  if (!same_run(rerun, set.empty() ? best->nominal : run_scenario(with_gains(sc, r.variables, best->x))))
     throw std::logic_error(fmt::format("{}: the tuned scenario does not re-simulate to the best evaluation's metrics",
                                        tuned_path));
   j["best"] = {{"eval", best->eval}, {"objective", num(best->objective)}, {"feasible", true}, {"status", best->status},
@@ -261,6 +287,8 @@ void register_tune(CLI::App& app) {
   cmd->add_option("--max-evals", a->max_evals, "closed-loop evaluations, the start included")->capture_default_str();
   cmd->add_option("--seed", a->seed, "seed of NLopt's random algorithms (nlopt::srand)")->capture_default_str();
   cmd->add_option("--algorithm", a->algorithm, "NLopt algorithm: " + algorithms)->capture_default_str();
+  cmd->add_option("--over", a->over, "sweep spec (docs/sweeps.md) of SCENARIO: its runs are the set each evaluation "
+                                     "runs (objective and budgets aggregated over them)");
   cmd->add_option("--aggregate", a->aggregate, "over a set: worst, p90 or mean")->capture_default_str();
   cmd->add_option("--threads", a->threads, "worker threads (0: one per hardware thread)")->capture_default_str();
   cmd->add_option("--criterion", a->criterion, "objective dlcc: ptp or tracking (default: the scenario's)");

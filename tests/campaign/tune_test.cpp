@@ -294,6 +294,64 @@ TEST_F(TuneCli, TunedYamlReSimulatesToTheReportedNumbers) {
   EXPECT_EQ(static_cast<std::size_t>(std::count(h.begin(), h.end(), '\n')), j["evals"].get<std::size_t>() + 1);
 }
 
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream ss(line);
+  for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+  return cells;
+}
+
+TEST_F(TuneCli, OverASweepSpecTheWorstOfTheSetIsWhatIsmcSweepMeasures) {
+  const fs::path spec = dir_ / "spec.yaml";
+  std::ofstream(spec) << "scenario: " << kExample << "\nseed: 3\nruns: 4\nset: [" << kShort
+                      << "]\nrandom: {plant.payload.mass: {uniform: [0.5, 0.9]}}\n";
+  const fs::path out = dir_ / "t";
+  std::vector<std::string> args = base(out);
+  for (const char* a : {"--objective", "rms_ee_error", "--budget", "chattering_index=5000", "--max-evals", "40",
+                        "--threads", "2"})
+    args.emplace_back(a);
+  args.push_back("--over");
+  args.push_back(spec.string());
+  const Outcome t = ismc(args);
+  ASSERT_EQ(t.code, 0) << t.err;
+  const nlohmann::json j = nlohmann::json::parse(t.out);
+  EXPECT_EQ(j["set"]["runs"], 4);
+  // The spec's runs with the tuned gains, made by `ismc sweep`: the worst RMS error is the reported objective,
+  // and every run's chattering index is inside the budget.
+  std::vector<std::string> sweep = {"sweep", spec.string(), "--out", (dir_ / "sweep").string(), "--quiet",
+                                    "--set", kBoard};
+  for (const auto& v : j["variables"]) {
+    const std::string x = v["best"].dump();
+    sweep.push_back("--set");
+    sweep.push_back("controller." + v["param"].get<std::string>() + "=[" + x + ", " + x + "]");
+  }
+  const Outcome s = ismc(sweep);
+  ASSERT_EQ(s.code, 0) << s.err;
+  std::stringstream csv(slurp(dir_ / "sweep" / "runs.csv"));
+  std::string line;
+  std::getline(csv, line);
+  const std::vector<std::string> header = split_csv_line(line);
+  const auto col = [&](const char* name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  double worst = 0.0;
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    const std::vector<std::string> c = split_csv_line(line);
+    worst = std::max(worst, std::strtod(c[col("rms_ee_error")].c_str(), nullptr));
+    EXPECT_LE(std::strtod(c[col("chattering_index_1")].c_str(), nullptr), 5000.0);
+    EXPECT_LE(std::strtod(c[col("chattering_index_2")].c_str(), nullptr), 5000.0);
+    ++rows;
+  }
+  EXPECT_EQ(rows, 4);
+  EXPECT_EQ(worst, j["best"]["objective"].get<double>());
+  // An axis of the spec on a tuned parameter is refused.
+  std::ofstream(spec) << "scenario: " << kExample << "\nruns: 2\nrandom: {controller.f_b: {uniform: [100, 300]}}\n";
+  const Outcome bad = ismc(args);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("expected no axis on a tuned parameter, found controller.f_b"), std::string::npos) << bad.err;
+}
+
 TEST_F(TuneCli, RefusedInputNamesTheOptionAndWritesNothing) {
   struct Case {
     std::vector<std::string> extra;
