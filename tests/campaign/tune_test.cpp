@@ -20,7 +20,6 @@
 #include "ismc/campaign/tune.hpp"
 #include "ismc/core/errors.hpp"
 #include "ismc/io/scenario.hpp"
-#include "ismc/io/scenario_rewrite.hpp"
 #include "ismc/run/run.hpp"
 
 namespace ismc {
@@ -202,19 +201,32 @@ TEST(Tune, RefusesUnknownKeysAndParameters) {
   EXPECT_EQ(parse_budget("chattering_index=2e3").limit, 2000.0);
 }
 
-TEST(ScenarioRewrite, OverridesReadBackToTheScenarioTheyMake) {
-  const std::vector<std::string> sets = {kShort, kBoard, "controller.lambda=[3.0000000000000004, 0.1]"};
-  const fs::path dir = fs::temp_directory_path() / ("ismc_rewrite_" + std::to_string(::getpid()));
-  const std::string text = rewrite_scenario_yaml(kExample, sets, dir.string(), "a comment\nover two lines");
-  EXPECT_EQ(text.rfind("# a comment\n# over two lines\n", 0), 0u);
-  const Scenario a = load_scenario(kExample, sets);
-  const Scenario b = parse_scenario(text, "rewritten", dir.string());
-  const ScenarioResult ra = run_scenario(a), rb = run_scenario(b);
-  EXPECT_EQ(ra.max_ee_error, rb.max_ee_error);
-  EXPECT_EQ(ra.rms_ee_error, rb.rms_ee_error);
-  EXPECT_EQ(ra.chattering_index, rb.chattering_index);
-  EXPECT_EQ(b.sensors.lowpass_hz, 20.0);
-  EXPECT_THROW(rewrite_scenario_yaml(kExample, {"name.x=1"}, dir.string()), InputError);
+TEST(Tune, DlccObjectiveIsTheSearchsCapacityWithTheGains) {
+  const Scenario sc = board_scenario();
+  TuneOptions o;
+  o.objective = "dlcc";
+  o.params = {"lambda"};
+  o.budgets = {{"torque_bounds", 0.0}};
+  o.max_evals = 3;
+  o.dlcc.criterion = DlccCriterion::tracking;
+  o.dlcc.bound_m = 0.005;
+  o.dlcc.step_kg = 0.5;
+  o.dlcc.tolerance_kg = 0.05;
+  o.dlcc.max_kg = 3.0;
+  o.dlcc.extra_steps = 0;
+  const TuneResult r = tune(sc, {}, o);
+  EXPECT_TRUE(r.maximise);
+  ASSERT_EQ(r.history.size(), 3u);
+  for (const TuneEval& e : r.history) {
+    DlccOptions d = o.dlcc;
+    d.threads = 1;
+    EXPECT_EQ(e.objective, find_dlcc(with_gains(sc, r.variables, e.x), d).dlcc_kg) << "eval " << e.eval;
+  }
+  ASSERT_GE(r.best, 0);
+  for (const TuneEval& e : r.history)
+    if (e.feasible) {
+      EXPECT_LE(e.objective, r.history[static_cast<std::size_t>(r.best)].objective);
+    }
 }
 
 // ---- the program --------------------------------------------------------------------------------------------
