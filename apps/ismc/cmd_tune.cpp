@@ -202,7 +202,7 @@ void run_tune(const TuneArgs& a) {
                          : nlohmann::json{{"spec", a.over}, {"runs", set.size()}, {"aggregate", to_string(o.aggregate)}};
   const TuneEval& start = r.history.front();
   // The metrics of the scenario itself (with a set, the evaluations' runs are the set's).
-  const ScenarioResult start_run = set.empty() ? start.nominal : run_scenario(sc);
+  const ScenarioResult start_run = set.empty() ? start.nominal : run_scenario(with_gains(sc, r.variables, start.x));
   const TuneEval* best = r.best >= 0 ? &r.history[static_cast<std::size_t>(r.best)] : nullptr;
   nlohmann::json vj = nlohmann::json::array();
   for (std::size_t i = 0; i < vars.size(); ++i) {
