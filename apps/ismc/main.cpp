@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   ismc::app::register_sweep(app);
   ismc::app::register_reproduce(app);
   ismc::app::register_pil(app);
+  ismc::app::register_tune(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
