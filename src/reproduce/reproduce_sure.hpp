@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "ismc/io/sweep_spec.hpp"
 #include "reproduce_internal.hpp"
 
 namespace ismc::reproduce {
@@ -43,9 +44,32 @@ struct Table3Sweep {
   double seconds = 0.0;  ///< wall time of the grid's runs
 };
 
+/// 8.2: one criterion of the 6R DLCC band: its example file, its search, the nominal model's capacity under the
+/// same search and one capacity per draw of the plant's unknowns.
+struct DlccBandCase {
+  std::string key;    ///< "ptp" or "tracking": the data files' names
+  std::string file;   ///< the example scenario it searches (full path)
+  std::string error;  ///< why the file could not be read ("" when it was)
+  DlccOptions options;
+  DlccOutcome nominal;             ///< the file as it is (no plant.perturb), the same search
+  std::vector<DlccOutcome> draws;  ///< draw k: the file read with DlccBand::overrides[k]
+};
+
+/// 8.2: the 6R PTP and tracking DLCC of ISMC over random draws of the plant's unknowns (plant.perturb), the
+/// draws those of a sweep spec (io/sweep_spec.hpp), so that `ismc sweep` / `ismc dlcc --monte-carlo` with the
+/// same seed and axes draw the same plants.
+struct DlccBand {
+  SweepSpec spec;                               ///< seed, draw count and random axes (no scenario of its own)
+  int dof = 0;
+  std::vector<std::vector<std::string>> overrides;  ///< per draw: "key=value" of each axis
+  std::array<DlccBandCase, 2> cases;            ///< ptp, tracking
+  double seconds = 0.0;                         ///< wall time of the searches
+};
+
 /// Everything section 8 computes.
 struct SureResults {
   Table3Sweep table3;
+  DlccBand band;
 };
 
 /// Runs section 8's grids on `threads` workers (r holds the example files and section 2's runs).

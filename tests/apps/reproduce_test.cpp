@@ -548,6 +548,163 @@ void TheTable3ReadingsAreWholeAndTheClosestReRuns() {
   EXPECT_NEAR(d, best_distance, 1e-12 * d);
 }
 
+/// Splits a command line the way a shell does for the report's commands: words separated by spaces, double
+/// quotes grouping a word with spaces in it.
+std::vector<std::string> shell_words(const std::string& line) {
+  std::vector<std::string> words;
+  std::string cur;
+  bool quoted = false, any = false;
+  for (const char c : line) {
+    if (c == '"') {
+      quoted = !quoted;
+      any = true;
+    } else if (c == ' ' && !quoted) {
+      if (any) words.push_back(cur);
+      cur.clear();
+      any = false;
+    } else {
+      cur += c;
+      any = true;
+    }
+  }
+  if (any) words.push_back(cur);
+  return words;
+}
+
+/// Percentile p (%) of sorted v by linear interpolation between order statistics (numpy.percentile's default).
+double numpy_percentile(const std::vector<double>& v, double p) {
+  const double x = p / 100.0 * static_cast<double>(v.size() - 1);
+  const double lo = std::floor(x);
+  const std::size_t i = static_cast<std::size_t>(lo);
+  return i + 1 < v.size() ? v[i] * (1.0 - (x - lo)) + v[i + 1] * (x - lo) : v.back();
+}
+
+/// Section 8.2: the band's table holds the percentiles, extremes and counts of the draws' CSVs; the first
+/// point-to-point draw is what the printed `ismc dlcc --monte-carlo` command gives; one tracking draw, re-run by
+/// `ismc dlcc --set` with its overrides and the printed search arguments, gives its capacity.
+void TheDlccBandIsItsDrawsAndADrawReRuns() {
+  EXPECT_NE(md_.find("### 8.2 The 6R DLCC over the unknown parameters"), std::string::npos);
+  const std::vector<std::vector<std::string>> pct = parse_csv(slurp(dir_ / "data/sure_dlcc_band_percentiles.csv"));
+  const std::vector<std::vector<std::string>> bind = parse_csv(slurp(dir_ / "data/sure_dlcc_band_binding.csv"));
+  ASSERT_EQ(pct.size(), 3u);
+  const auto col = [](const std::vector<std::string>& h, const std::string& name) {
+    const auto it = std::find(h.begin(), h.end(), name);
+    EXPECT_NE(it, h.end()) << name;
+    return static_cast<std::size_t>(it - h.begin());
+  };
+  const char* keys[2] = {"ptp", "tracking"};
+  const double paper[2] = {0.920, 0.700};  // Sections 6.2.1 and 6.2.2 of the paper
+  std::vector<std::vector<std::string>> draws[2];
+  for (int c = 0; c < 2; ++c) {
+    SCOPED_TRACE(keys[c]);
+    draws[c] = parse_csv(slurp(dir_ / (std::string("data/sure_dlcc_band_") + keys[c] + ".csv")));
+    const std::vector<std::vector<std::string>>& d = draws[c];
+    ASSERT_GT(d.size(), 10u);
+    const std::vector<std::string>& h = d[0];
+    std::vector<double> kg;
+    int touched = 0;
+    std::map<std::string, int> kinds;
+    for (std::size_t i = 1; i < d.size(); ++i) {
+      EXPECT_EQ(d[i][col(h, "draw")], std::to_string(i - 1));
+      if (d[i][col(h, "status")] != "ok") continue;
+      kg.push_back(std::stod(d[i][col(h, "dlcc_kg")]));
+      touched += d[i][col(h, "binding_bound_touched")] == "1" ? 1 : 0;
+      std::string kind = d[i][col(h, "binding")];
+      std::replace(kind.begin(), kind.end(), '_', ' ');
+      if (d[i][col(h, "binding_joint")] != "0") kind += ", joint " + d[i][col(h, "binding_joint")];
+      if (d[i][col(h, "binding")] == "torque_bound") kind += " (" + d[i][col(h, "binding_bound")] + " bound)";
+      ++kinds[kind];
+    }
+    ASSERT_FALSE(kg.empty());
+    std::sort(kg.begin(), kg.end());
+    const std::vector<std::string>& row = pct[static_cast<std::size_t>(c + 1)];
+    const std::vector<std::string>& ph = pct[0];
+    EXPECT_EQ(row[col(ph, "draws searched")], std::to_string(kg.size()));
+    const double p5 = numpy_percentile(kg, 5), p50 = numpy_percentile(kg, 50), p95 = numpy_percentile(kg, 95);
+    EXPECT_NEAR(std::stod(row[col(ph, "5 % (kg)")]), p5, 1e-12);
+    EXPECT_NEAR(std::stod(row[col(ph, "50 % (kg)")]), p50, 1e-12);
+    EXPECT_NEAR(std::stod(row[col(ph, "95 % (kg)")]), p95, 1e-12);
+    EXPECT_EQ(std::stod(row[col(ph, "min (kg)")]), kg.front());
+    EXPECT_EQ(std::stod(row[col(ph, "max (kg)")]), kg.back());
+    EXPECT_EQ(std::stod(row[col(ph, "paper (kg)")]), paper[c]);
+    EXPECT_EQ(row[col(ph, "paper's value in the 5-95 % band")], paper[c] >= p5 && paper[c] <= p95 ? "yes" : "no");
+    EXPECT_EQ(row[col(ph, "draws whose first failing run touched an eq. (4.1) bound")], std::to_string(touched));
+    // The binding table counts the draws' binding constraints.
+    const std::string title = c == 0 ? "point to point" : "tracking";
+    std::map<std::string, int> listed;
+    for (std::size_t i = 1; i < bind.size(); ++i)
+      if (bind[i][0] == title) listed[bind[i][1]] = std::stoi(bind[i][2]);
+    EXPECT_EQ(listed, kinds);
+  }
+
+  // The first point-to-point draw through the command the report prints (one draw of it: a draw depends on its
+  // index, not on the count).
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(md_, m, std::regex("`ismc dlcc (examples/iust6r_ptp\\.yaml --monte-carlo [^`]*--out DIR)`")));
+  std::vector<std::string> args = shell_words(m[1]);
+  const fs::path tmp = base_ / "band";
+  fs::create_directories(tmp);
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (args[i].rfind("examples/", 0) == 0) args[i] = (fs::path(ISMC_SOURCE_DIR) / args[i]).string();
+    if (args[i] == "DIR") args[i] = (tmp / "mc").string();
+    if (i > 0 && args[i - 1] == "--monte-carlo") args[i] = "1";
+  }
+  args.insert(args.begin(), "dlcc");
+  Proc p = run_ismc(args, tmp);
+  ASSERT_EQ(p.code, 0) << p.err;
+  const std::vector<std::vector<std::string>> runs = parse_csv(slurp(tmp / "mc" / "runs.csv"));
+  ASSERT_GE(runs.size(), 2u);
+  const std::vector<std::string>& dh = draws[0][0];
+  int compared = 0;
+  for (std::size_t j = 0; j < runs[0].size(); ++j) {
+    const std::string name = runs[0][j] == "run" ? "draw" : runs[0][j];
+    const auto it = std::find(dh.begin(), dh.end(), name);
+    if (it == dh.end()) continue;
+    const std::string& ours = draws[0][1][static_cast<std::size_t>(it - dh.begin())];
+    const std::string& theirs = runs[1][j];
+    double a = 0, b = 0;
+    if (as_number(ours, a) && as_number(theirs, b))
+      EXPECT_EQ(a, b) << name;
+    else
+      EXPECT_EQ(ours, theirs) << name;
+    ++compared;
+  }
+  EXPECT_GE(compared, 20);  // the drawn values, status, dlcc_kg, the binding and the run count
+
+  // The tracking draw nearest the median, through `ismc dlcc --set` with its overrides and the printed arguments.
+  ASSERT_TRUE(std::regex_search(md_, m, std::regex("and `([^`]*)` for `iust6r_track_on_path\\.yaml`")));
+  const std::vector<std::string> search = shell_words(m[1]);
+  const std::vector<std::vector<std::string>>& td = draws[1];
+  const std::size_t kg_col = col(td[0], "dlcc_kg"), ov_col = col(td[0], "overrides");
+  std::vector<double> kg;
+  for (std::size_t i = 1; i < td.size(); ++i)
+    if (td[i][col(td[0], "status")] == "ok") kg.push_back(std::stod(td[i][kg_col]));
+  std::sort(kg.begin(), kg.end());
+  const double median = numpy_percentile(kg, 50);
+  std::size_t pick = 0;
+  for (std::size_t i = 1; i < td.size(); ++i)
+    if (td[i][col(td[0], "status")] == "ok" &&
+        (pick == 0 || std::abs(std::stod(td[i][kg_col]) - median) < std::abs(std::stod(td[pick][kg_col]) - median)))
+      pick = i;
+  ASSERT_GT(pick, 0u);
+  args = {"dlcc", (fs::path(ISMC_SOURCE_DIR) / "examples/iust6r_track_on_path.yaml").string()};
+  const std::string all = td[pick][ov_col];
+  for (std::size_t at = 0; at <= all.size();) {
+    const std::size_t next = std::min(all.find("; ", at), all.size());
+    args.push_back("--set");
+    args.push_back(all.substr(at, next - at));
+    at = next + 2;
+  }
+  args.insert(args.end(), search.begin(), search.end());
+  p = run_ismc(args, tmp);
+  ASSERT_EQ(p.code, 0) << p.err;
+  const nlohmann::json j = nlohmann::json::parse(p.out);
+  EXPECT_EQ(j.at("dlcc_kg").get<double>(), std::stod(td[pick][kg_col])) << "draw " << td[pick][0];
+  EXPECT_EQ(j.at("binding").at("constraint").get<std::string>(), td[pick][col(td[0], "binding")]);
+  EXPECT_EQ(j.at("iterations").get<int>(), std::stoi(td[pick][col(td[0], "iterations")]));
+  EXPECT_EQ(j.at("runs_at_bound").get<int>(), std::stoi(td[pick][col(td[0], "runs_at_bound")]));
+}
+
 TEST(ReproduceReport, FullRunWritesAConsistentReport) {
   base_ = fs::temp_directory_path() / ("ismc_reproduce_" + std::to_string(::getpid()));
   fs::remove_all(base_);
@@ -587,6 +744,10 @@ TEST(ReproduceReport, FullRunWritesAConsistentReport) {
   {
     SCOPED_TRACE("TheTable3ReadingsAreWholeAndTheClosestReRuns");
     TheTable3ReadingsAreWholeAndTheClosestReRuns();
+  }
+  {
+    SCOPED_TRACE("TheDlccBandIsItsDrawsAndADrawReRuns");
+    TheDlccBandIsItsDrawsAndADrawReRuns();
   }
   fs::remove_all(base_);
 }
