@@ -671,6 +671,30 @@ void TheDlccBandIsItsDrawsAndADrawReRuns() {
   }
   EXPECT_GE(compared, 20);  // the drawn values, status, dlcc_kg, the binding and the run count
 
+  // The same draw from an `ismc sweep` spec with the command's seed, axes and search options (docs/sweeps.md).
+  {
+    std::string scenario, seed, random, dlcc;
+    for (std::size_t i = 1; i + 1 < args.size(); ++i) {
+      const std::string& a = args[i];
+      const std::string& v = args[i + 1];
+      if (i == 1) scenario = a;
+      if (a == "--seed") seed = v;
+      if (a == "--vary") random += "  " + v.substr(0, v.find('=')) + ": " + v.substr(v.find('=') + 1) + "\n";
+      for (const auto& [flag, key] : std::vector<std::pair<std::string, std::string>>{
+               {"--criterion", "criterion"}, {"--bound", "bound"}, {"--step", "step"}, {"--tolerance", "tolerance"},
+               {"--max", "max"}, {"--extra-steps", "extra_steps"}})
+        if (a == flag) dlcc += (dlcc.empty() ? "" : ", ") + key + ": " + v;
+    }
+    ASSERT_FALSE(seed.empty());
+    const fs::path spec = tmp / "spec.yaml";
+    std::ofstream(spec) << "scenario: " << scenario << "\nseed: " << seed << "\nruns: 1\nmeasure: dlcc\ndlcc: {"
+                        << dlcc << "}\nrandom:\n"
+                        << random;
+    const Proc sw = run_ismc({"sweep", spec.string(), "--out", (tmp / "sweep").string(), "--threads", "1"}, tmp);
+    ASSERT_EQ(sw.code, 0) << sw.err << slurp(spec);
+    EXPECT_EQ(slurp(tmp / "sweep" / "runs.csv"), slurp(tmp / "mc" / "runs.csv"));
+  }
+
   // The tracking draw nearest the median, through `ismc dlcc --set` with its overrides and the printed arguments.
   ASSERT_TRUE(std::regex_search(md_, m, std::regex("and `([^`]*)` for `iust6r_track_on_path\\.yaml`")));
   const std::vector<std::string> search = shell_words(m[1]);
