@@ -12,6 +12,7 @@
 
 #include "ismc/core/errors.hpp"
 #include "ismc/run/parallel.hpp"
+#include "reproduce_fair.hpp"
 #include "reproduce_internal.hpp"
 #include "reproduce_sure.hpp"
 
@@ -214,13 +215,14 @@ void run_board(Results& r, int threads, bool progress) {
   r.board_s = seconds_since(t0);
 }
 
-void compute(Results& r, SureResults& sure, int threads, bool progress) {
+void compute(Results& r, SureResults& sure, FairResults& fair, int threads, bool progress) {
   const auto t0 = Clock::now();
   r.threads = threads;
   run_first_round(r, threads, progress);
   run_at_capacity(r, threads, progress);
   run_board(r, threads, progress);
   compute_sure(sure, r, threads, progress);
+  compute_fair(fair, r, threads, progress);
   r.compute_s = seconds_since(t0);
 }
 
@@ -271,7 +273,8 @@ ReproduceSummary reproduce_paper(const ReproduceOptions& options) {
   report::StagedDirectory out(options.out);
   const int threads = resolve_threads(options.threads);
   SureResults sure;
-  compute(r, sure, threads, options.progress);
+  FairResults fair;
+  compute(r, sure, fair, threads, options.progress);
   check_interrupted();
 
   Context ctx;
@@ -286,6 +289,7 @@ ReproduceSummary reproduce_paper(const ReproduceOptions& options) {
   section_differences(ctx, r);
   section_board(ctx, r);
   section_sure(ctx, r, sure);
+  section_fair(ctx, r, fair);
   check_interrupted();
 
   const auto t_fig = Clock::now();
