@@ -23,6 +23,7 @@
 #include "output_helpers.hpp"
 #include <nlohmann/json.hpp>
 
+#include "ismc/control/registry.hpp"
 #include "ismc/core/errors.hpp"
 #include "ismc/io/staged_directory.hpp"
 
@@ -548,6 +549,88 @@ void TheTable3ReadingsAreWholeAndTheClosestReRuns() {
   EXPECT_NEAR(d, best_distance, 1e-12 * d);
 }
 
+/// Section 8.3: one row per law of the registry and sensing; "meets the budget" is what the numbers say against
+/// the budget the text states; tuned gains that meet it are no worse than default gains that meet it (the start
+/// is evaluation 0 of the tuning); and the tuned ISMC row on the board's sensing, re-run through `ismc simulate`
+/// with the overrides the CSV gives, has the table's numbers.
+void EveryLawWithTunedGainsIsWholeAndTheTunedRowReRuns() {
+  EXPECT_NE(md_.find("### 8.3 Every law with tuned gains"), std::string::npos);
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(md_, m, std::regex("--budget chattering_index=([0-9.]+) --budget torque_bounds")));
+  const double budget = std::stod(m[1].str());
+  ASSERT_TRUE(std::regex_search(md_, m, std::regex("at most ([0-9]+) closed-loop evaluations per tuning")));
+  const int max_evals = std::stoi(m[1].str());
+  const std::vector<std::vector<std::string>> csv = parse_csv(slurp(dir_ / "data/sure_fair_laws.csv"));
+  ASSERT_GT(csv.size(), 1u);
+  const std::vector<std::string>& h = csv[0];
+  const auto col = [&h](const std::string& name) {
+    const auto it = std::find(h.begin(), h.end(), name);
+    EXPECT_NE(it, h.end()) << name;
+    return static_cast<std::size_t>(it - h.begin());
+  };
+  std::set<std::string> rows, sensings;
+  for (std::size_t i = 1; i < csv.size(); ++i) {
+    rows.insert(csv[i][col("controller_type")] + "|" + csv[i][col("sensing")]);
+    sensings.insert(csv[i][col("sensing")]);
+  }
+  EXPECT_EQ(sensings, (std::set<std::string>{"ideal", "board"}));
+  for (const ismc::LawInfo& law : ismc::kLaws)
+    for (const std::string& s : sensings) EXPECT_EQ(rows.count(std::string(law.keyword) + "|" + s), 1u) << law.keyword;
+  EXPECT_EQ(csv.size() - 1, rows.size());
+
+  const std::vector<std::string>* board_ismc = nullptr;
+  int tuned_met = 0;
+  for (std::size_t i = 1; i < csv.size(); ++i) {
+    const std::vector<std::string>& row = csv[i];
+    const std::string at = row[col("controller_type")] + " " + row[col("sensing")];
+    ASSERT_NE(row[col("default_status")], "") << at;
+    for (const std::string side : {"default", "tuned"}) {
+      if (row[col(side + "_max_chattering_Nm_per_s")].empty()) {
+        EXPECT_NE(row[col(side + "_meets_budget")], "yes") << at;
+        continue;
+      }
+      const bool meets = std::stod(row[col(side + "_max_chattering_Nm_per_s")]) <= budget &&
+                         std::stod(row[col(side + "_max_saturated_fraction")]) == 0.0;
+      EXPECT_EQ(row[col(side + "_meets_budget")], meets ? "yes" : "no") << at << " " << side;
+    }
+    if (row[col("tuned_meets_budget")] != "yes") continue;
+    ++tuned_met;
+    EXPECT_LE(std::stoi(row[col("evaluations")]), max_evals) << at;
+    EXPECT_LT(std::stoi(row[col("best_eval")]), std::stoi(row[col("evaluations")])) << at;
+    if (row[col("default_meets_budget")] == "yes") {
+      EXPECT_LE(std::stod(row[col("tuned_rms_error_m")]), std::stod(row[col("default_rms_error_m")])) << at;
+    }
+    if (row[col("controller_type")] == "ismc" && row[col("sensing")] == "board") board_ismc = &row;
+  }
+  EXPECT_GT(tuned_met, 0);
+  ASSERT_NE(board_ismc, nullptr) << "the tuned ISMC on the board's sensing meets the budget (docs/tune.md)";
+  const std::vector<std::string>& row = *board_ismc;
+
+  // Re-run through the program a user runs, with the overrides of the CSV.
+  std::vector<std::string> args = {"simulate", (fs::path(ISMC_SOURCE_DIR) / "examples" / "two_link_table3_ismc.yaml").string(),
+                                   "--out", (base_ / "fair").string()};
+  const std::string all = row[col("resimulate_overrides")];
+  ASSERT_FALSE(all.empty());
+  for (std::size_t at = 0; at <= all.size();) {
+    const std::size_t next = std::min(all.find("; ", at), all.size());
+    args.push_back("--set");
+    args.push_back(all.substr(at, next - at));
+    at = next + 2;
+  }
+  fs::create_directories(base_ / "fair_scratch");
+  const Proc p = run_ismc(args, base_ / "fair_scratch");
+  ASSERT_EQ(p.code, 0) << p.err;
+  const nlohmann::json s = nlohmann::json::parse(slurp(base_ / "fair" / "summary.json"));
+  double chatter = 0.0, saturated = 0.0;
+  for (const auto& v : s.at("chattering_index")) chatter = std::max(chatter, v.get<double>());
+  for (const auto& v : s.at("saturated_fraction")) saturated = std::max(saturated, v.get<double>());
+  EXPECT_DOUBLE_EQ(s.at("max_ee_error").get<double>(), std::stod(row[col("tuned_max_error_m")]));
+  EXPECT_DOUBLE_EQ(s.at("rms_ee_error").get<double>(), std::stod(row[col("tuned_rms_error_m")]));
+  EXPECT_DOUBLE_EQ(chatter, std::stod(row[col("tuned_max_chattering_Nm_per_s")]));
+  EXPECT_LE(chatter, budget);
+  EXPECT_EQ(saturated, 0.0);
+}
+
 TEST(ReproduceReport, FullRunWritesAConsistentReport) {
   base_ = fs::temp_directory_path() / ("ismc_reproduce_" + std::to_string(::getpid()));
   fs::remove_all(base_);
@@ -587,6 +670,10 @@ TEST(ReproduceReport, FullRunWritesAConsistentReport) {
   {
     SCOPED_TRACE("TheTable3ReadingsAreWholeAndTheClosestReRuns");
     TheTable3ReadingsAreWholeAndTheClosestReRuns();
+  }
+  {
+    SCOPED_TRACE("EveryLawWithTunedGainsIsWholeAndTheTunedRowReRuns");
+    EveryLawWithTunedGainsIsWholeAndTheTunedRowReRuns();
   }
   fs::remove_all(base_);
 }
