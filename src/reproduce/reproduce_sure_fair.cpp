@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -490,6 +491,18 @@ void section_fair(Context& ctx, const Results& r, const FairResults& f) {
         break;
       }
   }
+  // What with_controller() kept from the file, law by law (ideal sensing's rows; the sensing does not change it).
+  std::vector<std::pair<std::string, std::vector<std::string>>> kept;  // parameters kept -> laws
+  for (const FairRow& row : f.rows) {
+    if (row.sensing != 0 || !row.available || kLaws[row.law].type == r.tl_ismc_file.controller) continue;
+    const std::string k = row.kept.empty() ? std::string("nothing") : list_text(row.kept);
+    auto it = std::find_if(kept.begin(), kept.end(), [&](const auto& e) { return e.first == k; });
+    if (it == kept.end()) kept.push_back({k, {label(row)}});
+    else it->second.push_back(label(row));
+  }
+  std::string kept_text;
+  for (const auto& [k, laws_kept] : kept)
+    kept_text += fmt::format("{}{} for {}", kept_text.empty() ? "" : "; ", k, list_text(laws_kept));
   const DlccOptions d = fair_dlcc_options();
   std::string sensing;
   for (std::size_t s = 0; s < kSensingsN; ++s)
@@ -501,14 +514,15 @@ void section_fair(Context& ctx, const Results& r, const FairResults& f) {
       "its parameter table's defaults otherwise. A law whose defaults suit the case looks better than one whose "
       "defaults do not, so those tables say as much about defaults as about laws. Here each of the {} laws of the "
       "registry ({}) runs the two-link Table 3 case (`{}`, the law set by `with_controller()`, which keeps the "
-      "parameters it shares with the file's ISMC: lambda for every law, f_b for the SMC family) {}, the board's being section 7's ADC + difference + 20 Hz low-pass. From the "
+      "parameters it shares with the file's {}: {}) {}, the board's being section 7's ADC + difference + 20 Hz low-pass. From the "
       "starting gains, `ismc tune`'s library (NLopt COBYLA, docs/tune.md) minimises the RMS tool error over the "
       "run under one budget for every law: each joint's chattering index at most {:g} N m/s and no command at an "
       "eq. (4.1) bound (`--budget chattering_index={:g} --budget torque_bounds`), at most {} closed-loop evaluations "
       "per tuning. It moves every numeric parameter of the law's table whose starting value is positive, one value "
       "shared by both joints; a term switched off by a zero stays off ({}). The {} tunings and the {} DLCC searches "
       "ran side by side, one thread each, {} evaluations in all, in {:.1f} s on {} worker threads.",
-      kLawCount, laws, fs::path(r.tl_ismc_file.source).filename().string(), sensing,
+      kLawCount, laws, fs::path(r.tl_ismc_file.source).filename().string(),
+      law_label(r.tl_ismc_file.controller), kept_text.empty() ? std::string("none") : kept_text, sensing,
       kChatteringBudget_Nm_s, kChatteringBudget_Nm_s, kMaxEvals, off.empty() ? "none here" : list_text(off),
       f.rows.size(), 2 * f.rows.size(), evals, f.seconds, r.threads));
   fair_table(ctx, f);
