@@ -589,21 +589,6 @@ void TheDlccBandIsItsDrawsAndADrawReRuns() {
   const std::vector<std::vector<std::string>> bind = parse_csv(slurp(dir_ / "data/sure_dlcc_band_binding.csv"));
   ASSERT_EQ(pct.size(), 3u);
   const auto col = [](const std::vector<std::string>& h, const std::string& name) {
-/// Section 8.3: one row per law of the registry and sensing; "meets the budget" is what the numbers say against
-/// the budget the text states; tuned gains that meet it are no worse than default gains that meet it (the start
-/// is evaluation 0 of the tuning); and the tuned ISMC row on the board's sensing, re-run through `ismc simulate`
-/// with the overrides the CSV gives, has the table's numbers.
-void EveryLawWithTunedGainsIsWholeAndTheTunedRowReRuns() {
-  EXPECT_NE(md_.find("### 8.3 Every law with tuned gains"), std::string::npos);
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(md_, m, std::regex("--budget chattering_index=([0-9.]+) --budget torque_bounds")));
-  const double budget = std::stod(m[1].str());
-  ASSERT_TRUE(std::regex_search(md_, m, std::regex("at most ([0-9]+) closed-loop evaluations per tuning")));
-  const int max_evals = std::stoi(m[1].str());
-  const std::vector<std::vector<std::string>> csv = parse_csv(slurp(dir_ / "data/sure_fair_laws.csv"));
-  ASSERT_GT(csv.size(), 1u);
-  const std::vector<std::string>& h = csv[0];
-  const auto col = [&h](const std::string& name) {
     const auto it = std::find(h.begin(), h.end(), name);
     EXPECT_NE(it, h.end()) << name;
     return static_cast<std::size_t>(it - h.begin());
@@ -729,6 +714,41 @@ void EveryLawWithTunedGainsIsWholeAndTheTunedRowReRuns() {
   ASSERT_GT(pick, 0u);
   args = {"dlcc", (fs::path(ISMC_SOURCE_DIR) / "examples/iust6r_track_on_path.yaml").string()};
   const std::string all = td[pick][ov_col];
+  for (std::size_t at = 0; at <= all.size();) {
+    const std::size_t next = std::min(all.find("; ", at), all.size());
+    args.push_back("--set");
+    args.push_back(all.substr(at, next - at));
+    at = next + 2;
+  }
+  args.insert(args.end(), search.begin(), search.end());
+  p = run_ismc(args, tmp);
+  ASSERT_EQ(p.code, 0) << p.err;
+  const nlohmann::json j = nlohmann::json::parse(p.out);
+  EXPECT_EQ(j.at("dlcc_kg").get<double>(), std::stod(td[pick][kg_col])) << "draw " << td[pick][0];
+  EXPECT_EQ(j.at("binding").at("constraint").get<std::string>(), td[pick][col(td[0], "binding")]);
+  EXPECT_EQ(j.at("iterations").get<int>(), std::stoi(td[pick][col(td[0], "iterations")]));
+  EXPECT_EQ(j.at("runs_at_bound").get<int>(), std::stoi(td[pick][col(td[0], "runs_at_bound")]));
+}
+
+/// Section 8.3: one row per law of the registry and sensing; "meets the budget" is what the numbers say against
+/// the budget the text states; tuned gains that meet it are no worse than default gains that meet it (the start
+/// is evaluation 0 of the tuning); and the tuned ISMC row on the board's sensing, re-run through `ismc simulate`
+/// with the overrides the CSV gives, has the table's numbers.
+void EveryLawWithTunedGainsIsWholeAndTheTunedRowReRuns() {
+  EXPECT_NE(md_.find("### 8.3 Every law with tuned gains"), std::string::npos);
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(md_, m, std::regex("--budget chattering_index=([0-9.]+) --budget torque_bounds")));
+  const double budget = std::stod(m[1].str());
+  ASSERT_TRUE(std::regex_search(md_, m, std::regex("at most ([0-9]+) closed-loop evaluations per tuning")));
+  const int max_evals = std::stoi(m[1].str());
+  const std::vector<std::vector<std::string>> csv = parse_csv(slurp(dir_ / "data/sure_fair_laws.csv"));
+  ASSERT_GT(csv.size(), 1u);
+  const std::vector<std::string>& h = csv[0];
+  const auto col = [&h](const std::string& name) {
+    const auto it = std::find(h.begin(), h.end(), name);
+    EXPECT_NE(it, h.end()) << name;
+    return static_cast<std::size_t>(it - h.begin());
+  };
   std::set<std::string> rows, sensings;
   for (std::size_t i = 1; i < csv.size(); ++i) {
     rows.insert(csv[i][col("controller_type")] + "|" + csv[i][col("sensing")]);
@@ -778,14 +798,6 @@ void EveryLawWithTunedGainsIsWholeAndTheTunedRowReRuns() {
     args.push_back(all.substr(at, next - at));
     at = next + 2;
   }
-  args.insert(args.end(), search.begin(), search.end());
-  p = run_ismc(args, tmp);
-  ASSERT_EQ(p.code, 0) << p.err;
-  const nlohmann::json j = nlohmann::json::parse(p.out);
-  EXPECT_EQ(j.at("dlcc_kg").get<double>(), std::stod(td[pick][kg_col])) << "draw " << td[pick][0];
-  EXPECT_EQ(j.at("binding").at("constraint").get<std::string>(), td[pick][col(td[0], "binding")]);
-  EXPECT_EQ(j.at("iterations").get<int>(), std::stoi(td[pick][col(td[0], "iterations")]));
-  EXPECT_EQ(j.at("runs_at_bound").get<int>(), std::stoi(td[pick][col(td[0], "runs_at_bound")]));
   fs::create_directories(base_ / "fair_scratch");
   const Proc p = run_ismc(args, base_ / "fair_scratch");
   ASSERT_EQ(p.code, 0) << p.err;
@@ -799,6 +811,7 @@ void EveryLawWithTunedGainsIsWholeAndTheTunedRowReRuns() {
   EXPECT_LE(chatter, budget);
   EXPECT_EQ(saturated, 0.0);
 }
+
 
 TEST(ReproduceReport, FullRunWritesAConsistentReport) {
   base_ = fs::temp_directory_path() / ("ismc_reproduce_" + std::to_string(::getpid()));
@@ -843,6 +856,8 @@ TEST(ReproduceReport, FullRunWritesAConsistentReport) {
   {
     SCOPED_TRACE("TheDlccBandIsItsDrawsAndADrawReRuns");
     TheDlccBandIsItsDrawsAndADrawReRuns();
+  }
+  {
     SCOPED_TRACE("EveryLawWithTunedGainsIsWholeAndTheTunedRowReRuns");
     EveryLawWithTunedGainsIsWholeAndTheTunedRowReRuns();
   }
