@@ -814,6 +814,10 @@ void EveryLawWithTunedGainsIsWholeAndTheTunedRowReRuns() {
 
 
 TEST(ReproduceReport, FullRunWritesAConsistentReport) {
+  // Under AddressSanitizer the whole report (sections 8.1-8.3 add thousands of closed-loop runs and NLopt
+  // tunings) runs past the test's 600 s timeout; the sanitizer tree runs the report's failure paths
+  // (ReproduceFailure.*) and the building blocks, the Release tree the whole report.
+  if (ISMC_SANITIZED) GTEST_SKIP() << "the whole report is checked in the Release tree";
   base_ = fs::temp_directory_path() / ("ismc_reproduce_" + std::to_string(::getpid()));
   fs::remove_all(base_);
   fs::create_directories(base_);
