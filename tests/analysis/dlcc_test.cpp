@@ -14,7 +14,6 @@
 #include "ismc/analysis/dlcc.hpp"
 #include "ismc/io/scenario.hpp"
 
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -31,11 +30,15 @@
 #include <nlohmann/json.hpp>
 
 #include "ismc/core/errors.hpp"
+#include "program.hpp"
 
 namespace ismc {
 namespace {
 
 namespace fs = std::filesystem;
+using test::Outcome;
+using test::quote;
+using test::slurp;
 
 // ---- the search logic, on evaluations with a known answer ------------------------------------------------
 
@@ -305,24 +308,6 @@ TEST(DlccTwoLink, AnotherLawKeepsOnlyParametersOfTheSameNameAndUnit) {
 
 // ---- through the programs ---------------------------------------------------------------------------------
 
-struct Outcome {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
 std::string exact(double v) {
   char b[40];
   std::snprintf(b, sizeof b, "%.17g", v);
@@ -435,19 +420,7 @@ class DlccCli : public ::testing::Test {
   }
 
   Outcome ismc(const std::vector<std::string>& args) const {
-    std::string cmd = quote(ISMC_BINARY);
-    for (const std::string& a : args) {
-      cmd += ' ';
-      cmd += quote(a);
-    }
-    const fs::path o = dir_ / "stdout.txt", e = dir_ / "stderr.txt";
-    cmd += " >" + quote(o.string()) + " 2>" + quote(e.string());
-    const int status = std::system(cmd.c_str());
-    Outcome r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(o);
-    r.err = slurp(e);
-    return r;
+    return ismc::test::run_program(ISMC_BINARY, args, dir_);
   }
 
   /// `ismc simulate` of the scenario with the plant carrying mass kg: its summary.json and trajectory.csv.

@@ -26,6 +26,7 @@
 #include "ismc/control/registry.hpp"
 #include "ismc/core/errors.hpp"
 #include "ismc/io/staged_directory.hpp"
+#include "program.hpp"
 
 namespace {
 
@@ -33,13 +34,7 @@ using ismc::test::decode_base64;
 using ismc::test::leftovers;
 
 namespace fs = std::filesystem;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using ismc::test::slurp;
 
 struct Proc {
   int code = -1;       // exit status, or -1 if killed by a signal

@@ -1,6 +1,5 @@
 // `ismc simulate` and `ismc compare` as a user runs them (the built program, ISMC_BINARY): the files it
 // writes, the torque bounds of eq. (4.1) recomputed from its own CSV, and the exit codes of refused runs.
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -15,27 +14,14 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "program.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
-
-struct Outcome {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
+using ismc::test::Outcome;
+using ismc::test::quote;
+using ismc::test::slurp;
 
 class SimulateCli : public ::testing::Test {
  protected:
@@ -49,19 +35,7 @@ class SimulateCli : public ::testing::Test {
 
   /// Runs the ismc program with args; stdout and stderr are captured.
   Outcome ismc(const std::vector<std::string>& args) const {
-    std::string cmd = quote(ISMC_BINARY);
-    for (const std::string& a : args) {
-      cmd += ' ';
-      cmd += quote(a);
-    }
-    const fs::path o = dir_ / "stdout.txt", e = dir_ / "stderr.txt";
-    cmd += " >" + quote(o.string()) + " 2>" + quote(e.string());
-    const int status = std::system(cmd.c_str());
-    Outcome r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(o);
-    r.err = slurp(e);
-    return r;
+    return ismc::test::run_program(ISMC_BINARY, args, dir_);
   }
 
   static std::string example(const char* name) {

@@ -20,18 +20,13 @@
 #include "ismc/core/errors.hpp"
 #include "ismc/io/scenario.hpp"
 #include "ismc/run/run.hpp"
+#include "program.hpp"
 
 namespace ismc {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test::slurp;
 
 std::string fmt_name(const std::string& name) { return "ismc-sweep-test-" + name + "-" + std::to_string(::getpid()); }
 

@@ -2,7 +2,6 @@
 // the search box, the budgets checked against independent re-runs, the set's aggregates recomputed from the
 // members' own runs, and `ismc tune` as a user runs it (tuned.yaml re-simulated by `ismc simulate`, refused
 // input with its exit code and message, nothing written for a refused run).
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -21,11 +20,15 @@
 #include "ismc/core/errors.hpp"
 #include "ismc/io/scenario.hpp"
 #include "ismc/run/run.hpp"
+#include "program.hpp"
 
 namespace ismc {
 namespace {
 
 namespace fs = std::filesystem;
+using ismc::test::Outcome;
+using ismc::test::quote;
+using ismc::test::slurp;
 
 const std::string kExample = std::string(ISMC_SOURCE_DIR) + "/examples/two_link_table3_ismc.yaml";
 // The board's sensing of the report's section 7 (ADC counts, difference speed, 20 Hz low-pass).
@@ -231,24 +234,6 @@ TEST(Tune, DlccObjectiveIsTheSearchsCapacityWithTheGains) {
 
 // ---- the program --------------------------------------------------------------------------------------------
 
-struct Outcome {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
 class TuneCli : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -260,16 +245,7 @@ class TuneCli : public ::testing::Test {
   void TearDown() override { fs::remove_all(dir_); }
 
   Outcome ismc(const std::vector<std::string>& args) const {
-    std::string cmd = quote(ISMC_BINARY);
-    for (const std::string& a : args) cmd.append(1, ' ').append(quote(a));
-    const fs::path o = dir_ / "stdout.txt", e = dir_ / "stderr.txt";
-    cmd += " >" + quote(o.string()) + " 2>" + quote(e.string());
-    const int status = std::system(cmd.c_str());
-    Outcome r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(o);
-    r.err = slurp(e);
-    return r;
+    return ismc::test::run_program(ISMC_BINARY, args, dir_);
   }
 
   std::vector<std::string> base(const fs::path& out) const {

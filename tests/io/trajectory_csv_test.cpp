@@ -16,11 +16,13 @@
 #include "ismc/core/errors.hpp"
 #include "ismc/io/scenario.hpp"
 #include "ismc/sim/simulator.hpp"
+#include "program.hpp"
 
 namespace ismc {
 namespace {
 
 namespace fs = std::filesystem;
+using test::slurp;
 
 std::vector<SimTraceRow<3>> random_rows(std::size_t n, unsigned seed) {
   std::mt19937_64 rng(seed);
@@ -58,13 +60,6 @@ Trace to_trace(const std::vector<SimTraceRow<3>>& rows) {
     rec.on_sample({r.t, r.q, r.qd, r.q_des, r.qd_des, r.qdd_des, &o, r.ee, r.ee_des});
   }
   return trace;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 class TrajectoryCsv : public ::testing::Test {
