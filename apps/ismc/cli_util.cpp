@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 
@@ -10,6 +11,41 @@
 #include "ismc/core/errors.hpp"
 
 namespace ismc::app {
+
+std::optional<DlccCriterion> criterion_option(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  DlccCriterion c;
+  if (!parse_criterion(text, c))
+    throw InputError(ErrorKind::usage, fmt::format("--criterion: expected ptp or tracking, found '{}'", text));
+  return c;
+}
+
+void end_interrupted(const std::string& message) {
+  std::fprintf(stderr, "\nismc: %s\n", message.c_str());
+  std::fflush(stderr);
+  ::signal(SIGINT, SIG_DFL);
+  ::raise(SIGINT);
+  throw InputError(ErrorKind::output, "interrupted");
+}
+
+void with_mpi_job(const std::function<void(const MpiSession&)>& body) {
+  const MpiSession mpi;
+  if (!mpi.active() || mpi.size() == 1) {
+    body(mpi);
+    return;
+  }
+  try {
+    body(mpi);
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "ismc: rank %d: %s\n", mpi.rank(), e.what());
+    std::fflush(stderr);
+    mpi.abort(e.exit_code());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ismc: rank %d: internal error: %s\n", mpi.rank(), e.what());
+    std::fflush(stderr);
+    mpi.abort(1);
+  }
+}
 
 std::vector<double> parse_vector(const std::string& option, const std::string& text, int expected_count) {
   std::vector<double> out;

@@ -1,10 +1,14 @@
 #pragma once
 // Helpers shared by the subcommands: parsing vectors from the command line, printing JSON.
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
+
+#include "ismc/campaign/sweep.hpp"
 
 namespace ismc::app {
 
@@ -14,6 +18,18 @@ std::vector<double> parse_vector(const std::string& option, const std::string& t
 /// Row-major nested JSON arrays of a matrix; a vector becomes a flat array.
 nlohmann::json to_json(const Eigen::MatrixXd& m);
 nlohmann::json to_json_vector(const Eigen::VectorXd& v);
+
+/// --criterion: nullopt for an empty text, else ptp or tracking; refuses anything else (InputError(usage)).
+std::optional<DlccCriterion> criterion_option(const std::string& text);
+
+/// After Interrupted (run/parallel.hpp): prints message on stderr, then ends the process as the SIGINT would
+/// have (the shell sees 128 + SIGINT). The commands' outputs are whole or absent by then.
+[[noreturn]] void end_interrupted(const std::string& message);
+
+/// Runs body with the MPI job of this process (campaign/sweep.hpp: rank 0 of 1 without a launcher). Under MPI
+/// with several ranks an error on one rank ends the whole job with its exit code, so that the other ranks do
+/// not wait for it at a barrier.
+void with_mpi_job(const std::function<void(const MpiSession&)>& body);
 
 /// Prints JSON to stdout with a trailing newline (full double precision).
 void print_json(const nlohmann::json& j);

@@ -3,7 +3,6 @@
 #include <unistd.h>
 
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -286,6 +285,25 @@ void write_outputs(const std::string& dir, const nlohmann::json& j, const std::s
   write_file_atomic((std::filesystem::path(dir) / "dlcc.json").string(), j.dump(2) + "\n");
 }
 
+/// The capacity's statistics of a finished Monte Carlo set (rank 0).
+void print_monte_carlo(const DlccArgs& a, const SweepReport& rep) {
+  const nlohmann::json sum = nlohmann::json::parse(report::read_bytes(rep.summary_json));
+  nlohmann::json j;
+  j["scenario"] = a.scenario;
+  j["monte_carlo"] = a.monte_carlo;
+  j["seed"] = a.seed;
+  j["vary"] = a.vary;
+  j["ok"] = rep.ok;
+  j["dlcc_kg"] = sum["metrics"].contains("dlcc_kg") ? sum["metrics"]["dlcc_kg"] : nlohmann::json(nullptr);
+  j["status_counts"] = sum["status_counts"];
+  j["runs_csv"] = rep.runs_csv;
+  j["summary"] = rep.summary_json;
+  j["wall_time"] = rep.wall_time_s;
+  print_json(j);
+  if (rep.ok == 0 && !rep.first_refusal.empty())
+    throw InputError(ErrorKind::bad_file, fmt::format("every draw was refused; the first: {}", rep.first_refusal));
+}
+
 /// --monte-carlo N --vary KEY=DIST: the DLCC of N draws of the scenario, as a sweep with measure dlcc
 /// (campaign/sweep.hpp) into --out; prints the percentiles of the capacity.
 void run_monte_carlo(const DlccArgs& a, const DlccOptions& o, const std::optional<DlccCriterion>& criterion) {
@@ -323,48 +341,25 @@ void run_monte_carlo(const DlccArgs& a, const DlccOptions& o, const std::optiona
   so.out = a.out;
   so.threads = a.threads;
   so.sets = a.sets;
-  so.progress = ::isatty(STDERR_FILENO) == 1;
-  const MpiSession mpi;
   install_interrupt_handler();
-  SweepReport rep;
-  try {
-    rep = run_sweep(spec, so, mpi);
-  } catch (const Interrupted&) {
-    std::fprintf(stderr, "\nismc: dlcc --monte-carlo interrupted; the finished draws are kept in %s/runs: run the "
-                         "same command again to resume\n", a.out.c_str());
-    std::fflush(stderr);
-    ::signal(SIGINT, SIG_DFL);
-    ::raise(SIGINT);
-    throw InputError(ErrorKind::output, "interrupted");
-  }
-  if (mpi.rank() != 0) return;
-  const nlohmann::json sum = nlohmann::json::parse(report::read_bytes(rep.summary_json));
-  nlohmann::json j;
-  j["scenario"] = a.scenario;
-  j["monte_carlo"] = a.monte_carlo;
-  j["seed"] = a.seed;
-  j["vary"] = a.vary;
-  j["ok"] = rep.ok;
-  j["dlcc_kg"] = sum["metrics"].contains("dlcc_kg") ? sum["metrics"]["dlcc_kg"] : nlohmann::json(nullptr);
-  j["status_counts"] = sum["status_counts"];
-  j["runs_csv"] = rep.runs_csv;
-  j["summary"] = rep.summary_json;
-  j["wall_time"] = rep.wall_time_s;
-  print_json(j);
-  if (rep.ok == 0 && !rep.first_refusal.empty())
-    throw InputError(ErrorKind::bad_file, fmt::format("every draw was refused; the first: {}", rep.first_refusal));
+  with_mpi_job([&](const MpiSession& mpi) {
+    so.progress = mpi.rank() == 0 && ::isatty(STDERR_FILENO) == 1;
+    SweepReport rep;
+    try {
+      rep = run_sweep(spec, so, mpi);
+    } catch (const Interrupted&) {
+      end_interrupted(fmt::format("dlcc --monte-carlo interrupted; the finished draws are kept in {}/runs: run the "
+                                  "same command again to resume", a.out));
+    }
+    if (mpi.rank() == 0) print_monte_carlo(a, rep);
+  });
 }
+
 
 void run_dlcc(const DlccArgs& a) {
   // Everything the command line says is checked before the scenario is read and anything runs.
   DlccOptions o;
-  std::optional<DlccCriterion> criterion;
-  if (!a.criterion.empty()) {
-    DlccCriterion c;
-    if (!parse_criterion(a.criterion, c))
-      throw InputError(ErrorKind::usage, fmt::format("--criterion: expected ptp or tracking, found '{}'", a.criterion));
-    criterion = c;
-  }
+  const std::optional<DlccCriterion> criterion = criterion_option(a.criterion);
   std::optional<ControllerType> law;
   if (!a.controller.empty()) law = parse_law("--controller", a.controller);
   std::vector<ControllerType> laws;

@@ -1,6 +1,5 @@
 // ismc reproduce: the paper's results rebuilt as a report (DIR/report.md, DIR/report.html, figures, data).
 // See docs/reproduction.md.
-#include <signal.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -9,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "cli_util.hpp"
 #include "commands.hpp"
 #include "ismc/core/errors.hpp"
 #include "ismc/reproduce/reproduce.hpp"
@@ -37,12 +37,8 @@ void run_reproduce(const ReproduceArgs& a) {
     std::printf("wrote %s and %s (%d figures, %d data files) in %.1f s\n", s.markdown.c_str(), s.html.c_str(),
                 s.figures, s.csv_files, s.seconds);
   } catch (const Interrupted&) {
-    // The staging folder is gone by now (its destructor ran); end as the signal would have.
-    std::fprintf(stderr, "\nismc: reproduce interrupted; no report written\n");
-    std::fflush(stderr);
-    ::signal(SIGINT, SIG_DFL);
-    ::raise(SIGINT);
-    throw InputError(ErrorKind::output, "interrupted");
+    // The staging folder is gone by now (its destructor ran).
+    end_interrupted("reproduce interrupted; no report written");
   }
 }
 

@@ -2,7 +2,6 @@
 // ranks, into DIR/runs.csv and DIR/summary.json; resumable (docs/sweeps.md).
 #include <unistd.h>
 
-#include <csignal>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -44,12 +43,8 @@ void sweep(const SweepArgs& a, const MpiSession& mpi) {
   try {
     r = run_sweep(spec, o, mpi);
   } catch (const Interrupted&) {
-    std::fprintf(stderr, "\nismc: sweep interrupted; the finished runs are kept in %s/runs: run the same command "
-                         "again to resume\n", a.out.c_str());
-    std::fflush(stderr);
-    ::signal(SIGINT, SIG_DFL);
-    ::raise(SIGINT);
-    throw InputError(ErrorKind::output, "interrupted");
+    end_interrupted(fmt::format("sweep interrupted; the finished runs are kept in {}/runs: run the same command "
+                                "again to resume", a.out));
   }
   if (mpi.rank() != 0) return;
   print_json({{"runs", r.runs},
@@ -80,25 +75,7 @@ void register_sweep(CLI::App& app) {
       ->allow_extra_args(false);
   cmd->add_flag("--fresh", args->fresh, "drop the finished runs of an earlier sweep in the folder and start over");
   cmd->add_flag("--quiet", args->quiet, "no progress bar");
-  cmd->callback([args] {
-    const MpiSession mpi;
-    if (!mpi.active() || mpi.size() == 1) {
-      sweep(*args, mpi);
-      return;
-    }
-    // Under MPI an error on one rank ends the whole job with its exit code.
-    try {
-      sweep(*args, mpi);
-    } catch (const InputError& e) {
-      std::fprintf(stderr, "ismc: rank %d: %s\n", mpi.rank(), e.what());
-      std::fflush(stderr);
-      mpi.abort(e.exit_code());
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "ismc: rank %d: internal error: %s\n", mpi.rank(), e.what());
-      std::fflush(stderr);
-      mpi.abort(1);
-    }
-  });
+  cmd->callback([args] { with_mpi_job([&](const MpiSession& mpi) { sweep(*args, mpi); }); });
 }
 
 }  // namespace ismc::app

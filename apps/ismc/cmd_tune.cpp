@@ -132,13 +132,7 @@ void run_tune(const TuneArgs& a) {
   if (!parse_aggregate(a.aggregate, o.aggregate))
     throw InputError(ErrorKind::usage, fmt::format("--aggregate: expected worst, p90 or mean, found '{}'", a.aggregate));
   o.threads = a.threads;
-  std::optional<DlccCriterion> criterion;
-  if (!a.criterion.empty()) {
-    DlccCriterion c;
-    if (!parse_criterion(a.criterion, c))
-      throw InputError(ErrorKind::usage, fmt::format("--criterion: expected ptp or tracking, found '{}'", a.criterion));
-    criterion = c;
-  }
+  const std::optional<DlccCriterion> criterion = criterion_option(a.criterion);
   if (a.bound && !(*a.bound > 0.0 && std::isfinite(*a.bound)))
     throw InputError(ErrorKind::usage, fmt::format("--bound: expected a finite number > 0 (m), found {}", *a.bound));
 
