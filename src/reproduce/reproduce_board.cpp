@@ -38,8 +38,8 @@ struct BoardSensing {
   const char* override_text;
 };
 constexpr BoardSensing kSensings[] = {
-    {"ideal", "ideal", "sensors={quantize: false, velocity: true}"},
-    {"ADC + difference + 20 Hz low-pass", "ADC+diff+20Hz", "sensors={quantize: true, velocity: difference, lowpass_hz: 20}"},
+    {"ideal", "ideal", kIdealSensing},
+    {"ADC + difference + 20 Hz low-pass", "ADC+diff+20Hz", kBoardSensing},
     {"ADC + Levant", "ADC+Levant", "sensors={quantize: true, velocity: levant}"},
     {"ADC + alpha-beta", "ADC+alpha-beta", "sensors={quantize: true, velocity: alpha_beta}"},
 };
@@ -219,23 +219,10 @@ void heat_map(Context& ctx, const BoardCase& bc, const std::vector<double>& crit
   f.cols = static_cast<int>(kPeriodsN);
   f.title = fmt::format("Chattering of u1 on the board's sensing, {}", bc.title);
   for (std::size_t p = 0; p < kPeriodsN; ++p) {
-    Panel panel;
-    panel.title = fmt::format("T = {:g} ms, T (f_b/eps + gamma) = {:.2f}", period_ms(p), crit[p]);
-    panel.xlabel = "sensing";
-    panel.key = "off";
-    panel.extra = extra;
-    Series boxes;
-    boxes.csv = csv;
-    boxes.columns = fmt::format("(($3=={} && $5>0) ? $2 : 1/0):1:(0.5):(0.5):4", p);
-    boxes.style = "boxxyerror fs solid 1.0 noborder";
-    boxes.palette = true;
-    Series labels;
-    labels.csv = csv;
-    labels.columns = fmt::format("($3=={} ? $2 : 1/0):1:($5>0 ? sprintf('%.1f%s', $4, $6>0 ? '' : ' x') : 'n/a')", p);
-    labels.style = "labels font ',9'";
-    labels.colour = "#000000";
-    panel.series = {boxes, labels};
-    f.panels.push_back(panel);
+    f.panels.push_back(heat_map_panel(
+        fmt::format("T = {:g} ms, T (f_b/eps + gamma) = {:.2f}", period_ms(p), crit[p]), "sensing", extra, csv,
+        fmt::format("(($3=={} && $5>0) ? $2 : 1/0):1:(0.5):(0.5):4", p),
+        fmt::format("($3=={} ? $2 : 1/0):1:($5>0 ? sprintf('%.1f%s', $4, $6>0 ? '' : ' x') : 'n/a')", p), ",9"));
   }
   ctx.figure(f,
              fmt::format("Ours: log10 of the chattering index of u1 (total variation of the command per second, "

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <span>
 
 #include <fmt/format.h>
 
@@ -104,13 +105,19 @@ std::vector<double> tool_error(const Run& r, double scale) {
   return e;
 }
 
-double max_tool_error_until(const Run& r, double t_end_s) {
-  if (!r.done) return std::nan("");
-  const std::vector<double> e = tool_error(r);
-  const std::vector<double>& t = r.col("t");
+double max_tool_error_until(const Trace& trace, double t_end_s) {
+  const std::span<const double> t = trace.column("t"), x = trace.column("ee_x"), y = trace.column("ee_y"),
+                                z = trace.column("ee_z"), xd = trace.column("ee_x_des"), yd = trace.column("ee_y_des"),
+                                zd = trace.column("ee_z_des");
   double worst = 0.0;
-  for (std::size_t i = 0; i < e.size() && t[i] <= t_end_s + 1e-9; ++i) worst = std::max(worst, e[i]);
+  for (std::size_t i = 0; i < t.size() && t[i] <= t_end_s + 1e-9; ++i)
+    worst = std::max(worst, std::sqrt((x[i] - xd[i]) * (x[i] - xd[i]) + (y[i] - yd[i]) * (y[i] - yd[i]) +
+                                      (z[i] - zd[i]) * (z[i] - zd[i])));
   return worst;
+}
+
+double max_tool_error_until(const Run& r, double t_end_s) {
+  return r.done ? max_tool_error_until(r.trace, t_end_s) : std::nan("");
 }
 
 double first_time_within(const Run& r, double bound) {
@@ -139,6 +146,27 @@ Series line(std::string csv, std::string cols, std::string title, std::string co
   s.width = width;
   s.dash = dash;
   return s;
+}
+
+Panel heat_map_panel(std::string title, std::string xlabel, std::string extra, const std::string& csv,
+                     std::string boxes_columns, std::string label_columns, const char* label_font) {
+  Panel panel;
+  panel.title = std::move(title);
+  panel.xlabel = std::move(xlabel);
+  panel.key = "off";
+  panel.extra = std::move(extra);
+  Series boxes;
+  boxes.csv = csv;
+  boxes.columns = std::move(boxes_columns);
+  boxes.style = "boxxyerror fs solid 1.0 noborder";
+  boxes.palette = true;
+  Series labels;
+  labels.csv = csv;
+  labels.columns = std::move(label_columns);
+  labels.style = fmt::format("labels font '{}'", label_font);
+  labels.colour = "#000000";
+  panel.series = {boxes, labels};
+  return panel;
 }
 
 }  // namespace ismc::reproduce

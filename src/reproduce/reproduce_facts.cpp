@@ -16,6 +16,7 @@
 #include "ismc/control/params.hpp"
 #include "ismc/control/pd_gravity.hpp"
 #include "ismc/control/smc.hpp"
+#include "ismc/dynamics/bias.hpp"
 #include "ismc/trajectory/paper_6r.hpp"
 #include "reproduce_internal.hpp"
 
@@ -300,6 +301,21 @@ std::string friction_text(const Scenario& sc) {
   if (zero(viscous) && zero(coulomb)) return "no friction (the model has none; none is published)";
   return fmt::format("the model's friction (viscous {} N m s/rad, Coulomb {} N m)", values_text(viscous),
                      values_text(coulomb));
+}
+
+// Largest gravity torque on the reference's path (N m); NaN for an arm that is not planar two-link.
+double max_gravity_torque(const Scenario& sc) {
+  if (sc.dof() != 2) return std::nan("");
+  const Model<double, 2> arm(sc.robot.params<2>());
+  Data<double, 2> data(arm);
+  double g = 0.0;
+  std::visit(
+      [&](const auto& table) {
+        if constexpr (std::is_same_v<std::decay_t<decltype(table)>, JointTable<double, 2>>)
+          for (const auto& row : table.rows()) g = std::max(g, gravity(arm, data, row.ref.q).cwiseAbs().maxCoeff());
+      },
+      sc.reference.table);
+  return g;
 }
 
 }  // namespace ismc::reproduce

@@ -54,6 +54,13 @@ enum class PaperGains { two_link_smc, two_link_ismc, table5, table6 };
 std::vector<ControllerSetting> paper_gains(PaperGains which);
 const char* paper_gains_source(PaperGains which);  ///< "Section 6.1", "Table 5", "Table 6"
 
+// ---- the two sensings every comparison of sections 7 and 8 runs -----------------------------------------------
+
+/// Ideal measurement, and the paper's board as section 7 models it (its 12-bit ADC, the speed by the difference
+/// of the angles over the period, low-passed at 20 Hz), as the `--set` overrides of a scenario.
+inline constexpr const char* kIdealSensing = "sensors={quantize: false, velocity: true}";
+inline constexpr const char* kBoardSensing = "sensors={quantize: true, velocity: difference, lowpass_hz: 20}";
+
 // ---- our settings of the DLCC searches ---------------------------------------------------------------------
 
 inline constexpr double kPtpDelta_m = 0.02, kTrackBound_m = 0.010;
@@ -186,6 +193,9 @@ void section_board(Context& ctx, const Results& r);
 
 // ---- facts read from a scenario (reproduce_facts.cpp) -------------------------------------------------------
 
+/// Largest |g_i(q_d)| over the reference's path (N m); NaN for an arm that is not planar two-link.
+double max_gravity_torque(const Scenario& sc);
+
 /// Parameter `name` of the scenario's law on each joint: as the file gives it, else the law's default.
 /// Empty if the law has no parameter of that name.
 std::vector<double> param_values(const Scenario& sc, const std::string& name);
@@ -255,10 +265,16 @@ std::vector<double> scaled(const std::vector<double>& v, double k);
 std::vector<double> tool_error(const Run& r, double scale = 1.0);
 /// The largest tool error |p - p_d| (m) over the samples at or before t_end_s (NaN for a run not done).
 double max_tool_error_until(const Run& r, double t_end_s);
+/// The same over a trace (its columns read in place).
+double max_tool_error_until(const Trace& trace, double t_end_s);
 /// First time the tool of a run is within `bound` of its desired point; NaN if never.
 double first_time_within(const Run& r, double bound);
 /// "completed (7 s)" or "**stopped** at t = ... (status, quantity, controller: ...)".
 std::string run_state(const Run& r);
+/// A heat-map panel of one CSV: a box per cell coloured by the palette (`boxes_columns`: x:y:dx:dy:colour) and
+/// a black text label on it (`label_columns`: x:y:text), no key.
+Panel heat_map_panel(std::string title, std::string xlabel, std::string extra, const std::string& csv,
+                     std::string boxes_columns, std::string label_columns, const char* label_font);
 /// Reference colour and style helpers for Series.
 Series line(std::string csv, std::string cols, std::string title, std::string colour, double width = 1.6,
             int dash = 1);

@@ -12,12 +12,9 @@
 #include <cstdio>
 #include <limits>
 #include <span>
-#include <type_traits>
-#include <variant>
 
 #include <fmt/format.h>
 
-#include "ismc/dynamics/bias.hpp"
 #include "ismc/run/parallel.hpp"
 
 namespace ismc::reproduce {
@@ -45,8 +42,8 @@ struct Sensing {
 /// Ideal sensing, and the paper's board as section 7 models it (its 12-bit ADC and the difference of the angles
 /// over the period, low-passed).
 constexpr Sensing kSensings[] = {
-    {"ideal", "sensors={quantize: false, velocity: true}"},
-    {"board (ADC + difference + 20 Hz low-pass)", "sensors={quantize: true, velocity: difference, lowpass_hz: 20}"},
+    {"ideal", kIdealSensing},
+    {"board (ADC + difference + 20 Hz low-pass)", kBoardSensing},
 };
 
 template <typename T, std::size_t N> constexpr std::size_t count(const T (&)[N]) { return N; }
@@ -63,33 +60,6 @@ constexpr const char* kNumberNames[6] = {"SMC max |u1| (N m)",  "SMC max |u2| (N
                                          "ISMC max |u1| (N m)", "ISMC max |u2| (N m)", "ISMC maximum error (m)"};
 
 using Clock = std::chrono::steady_clock;
-
-/// Largest tool error (m) of a trace over t <= t_end.
-double max_error_until(const Trace& trace, double t_end) {
-  const std::span<const double> t = trace.column("t"), x = trace.column("ee_x"), y = trace.column("ee_y"),
-                                z = trace.column("ee_z"), xd = trace.column("ee_x_des"), yd = trace.column("ee_y_des"),
-                                zd = trace.column("ee_z_des");
-  double worst = 0.0;
-  for (std::size_t i = 0; i < t.size() && t[i] <= t_end + 1e-9; ++i)
-    worst = std::max(worst, std::sqrt((x[i] - xd[i]) * (x[i] - xd[i]) + (y[i] - yd[i]) * (y[i] - yd[i]) +
-                                      (z[i] - zd[i]) * (z[i] - zd[i])));
-  return worst;
-}
-
-/// Largest |g_i(q_d)| over the reference of a two-joint scenario (N m); NaN for another joint count.
-double max_gravity_on_path(const Scenario& sc) {
-  if (sc.dof() != 2) return std::nan("");
-  const Model<double, 2> arm(sc.robot.params<2>());
-  Data<double, 2> data(arm);
-  double g = 0.0;
-  std::visit(
-      [&](const auto& table) {
-        if constexpr (std::is_same_v<std::decay_t<decltype(table)>, JointTable<double, 2>>)
-          for (const auto& row : table.rows()) g = std::max(g, gravity(arm, data, row.ref.q).cwiseAbs().maxCoeff());
-      },
-      sc.reference.table);
-  return g;
-}
 
 /// The six ratios and the distance of a pair of runs (NaN distance unless both are complete).
 void score(const Table3Reading::LawRun& smc, const Table3Reading::LawRun& ismc, std::array<double, 6>& ratio,
@@ -114,7 +84,7 @@ Table3Reading::LawRun measured(const Run& run) {
   m.max_u2 = run.result.max_abs_torque(1);
   m.max_error_run = run.result.max_ee_error;
   m.motion_end_s = motion_end_s(run.scenario);
-  m.max_error_motion = max_error_until(run.trace, m.motion_end_s);
+  m.max_error_motion = max_tool_error_until(run.trace, m.motion_end_s);
   return m;
 }
 
@@ -132,7 +102,7 @@ void run_reading_law(Table3Reading::LawRun& out, const std::string& file, const 
     out.max_u2 = res.max_abs_torque(1);
     out.max_error_run = res.max_ee_error;
     out.motion_end_s = motion_end_s(sc);
-    out.max_error_motion = max_error_until(trace, out.motion_end_s);
+    out.max_error_motion = max_tool_error_until(trace, out.motion_end_s);
   } catch (const std::exception& e) {
     out.available = false;
     out.ok = false;
@@ -332,23 +302,10 @@ void distance_figure(Context& ctx, const Table3Sweep& sw) {
   f.cols = static_cast<int>(kSensingsN);
   f.title = "Distance of our Table 3 to the paper's over the unknown readings";
   for (std::size_t s = 0; s < kSensingsN; ++s) {
-    Panel panel;
-    panel.title = fmt::format("{} sensing", kSensings[s].label);
-    panel.xlabel = "revolution, sample period";
-    panel.key = "off";
-    panel.extra = extra;
-    Series boxes;
-    boxes.csv = csv;
-    boxes.columns = fmt::format("(($3=={} && $6>0) ? $1 : 1/0):2:(0.5):(0.5):4", s);
-    boxes.style = "boxxyerror fs solid 1.0 noborder";
-    boxes.palette = true;
-    Series labels;
-    labels.csv = csv;
-    labels.columns = fmt::format("($3=={} ? $1 : 1/0):2:($6>0 ? sprintf('%.0f', $5) : 'x')", s);
-    labels.style = "labels font ',8'";
-    labels.colour = "#000000";
-    panel.series = {boxes, labels};
-    f.panels.push_back(panel);
+    f.panels.push_back(heat_map_panel(
+        fmt::format("{} sensing", kSensings[s].label), "revolution, sample period", extra, csv,
+        fmt::format("(($3=={} && $6>0) ? $1 : 1/0):2:(0.5):(0.5):4", s),
+        fmt::format("($3=={} ? $1 : 1/0):2:($6>0 ? sprintf('%.0f', $5) : 'x')", s), ",8"));
   }
   ctx.figure(f,
              fmt::format("Ours: the distance to the paper's Table 3, max over its six numbers of |ours / paper - 1|, "
@@ -366,7 +323,7 @@ void table3_readings(Context& ctx, const Results& r, const Table3Sweep& sw) {
   for (std::size_t s = 0; s < kSensingsN; ++s)
     sensing += fmt::format("{}{} sensing (`{}`)", s ? " or " : "", kSensings[s].label, kSensings[s].override_text);
   const double example_end = motion_end_s(r.tl_smc_file);
-  const double g = max_gravity_on_path(r.tl_smc_file);
+  const double g = max_gravity_torque(r.tl_smc_file);
   const std::string direction =
       g <= 1e-9 ? std::string("no gravity torque acts on the examples' path, the arm moving in a horizontal plane, "
                               "so M, c and g do not depend on q1 and only the centre's distance matters, not its "

@@ -41,8 +41,8 @@ struct Sensing {
   const char* override_text;
 };
 constexpr Sensing kSensings[] = {
-    {"ideal", "sensors={quantize: false, velocity: true}"},
-    {"board", "sensors={quantize: true, velocity: difference, lowpass_hz: 20}"},
+    {"ideal", kIdealSensing},
+    {"board", kBoardSensing},
 };
 constexpr std::size_t kSensingsN = sizeof kSensings / sizeof kSensings[0];
 

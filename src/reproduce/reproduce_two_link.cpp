@@ -4,7 +4,6 @@
 
 #include <fmt/format.h>
 
-#include "ismc/dynamics/bias.hpp"
 #include "reproduce_internal.hpp"
 
 namespace ismc::reproduce {
@@ -16,21 +15,6 @@ constexpr std::pair<double, double> kZoom = {5.0, 5.1};     // the zoom of Fig. 
 /// At the scale of Fig. 8 the paths coincide when the largest tool error is below this fraction of the size of
 /// the path (the diagonal of its bounding box).
 constexpr double kCoincide = 0.01;
-
-/// Largest gravity torque on the reference's path (N m); NaN for an arm that is not planar two-link.
-double max_gravity_torque(const Scenario& sc) {
-  if (sc.dof() != 2) return std::nan("");
-  const Model<double, 2> arm(sc.robot.params<2>());
-  Data<double, 2> data(arm);
-  double g = 0.0;
-  std::visit(
-      [&](const auto& table) {
-        if constexpr (std::is_same_v<std::decay_t<decltype(table)>, JointTable<double, 2>>)
-          for (const auto& row : table.rows()) g = std::max(g, gravity(arm, data, row.ref.q).cwiseAbs().maxCoeff());
-      },
-      sc.reference.table);
-  return g;
-}
 
 /// The arm, its payloads and the simulation of one scenario in words.
 std::string plant_text(const Scenario& sc) {
