@@ -26,6 +26,7 @@
 #include "ismc/control/registry.hpp"
 #include "ismc/core/errors.hpp"
 #include "ismc/io/staged_directory.hpp"
+#include "csv_text.hpp"
 #include "program.hpp"
 
 namespace {
@@ -34,6 +35,8 @@ using ismc::test::decode_base64;
 using ismc::test::leftovers;
 
 namespace fs = std::filesystem;
+using ismc::test::column_index;
+using ismc::test::parse_csv;
 using ismc::test::slurp;
 
 struct Proc {
@@ -104,39 +107,6 @@ std::vector<std::string> split_md_row(const std::string& line) {
     }
   }
   return cells;
-}
-
-std::vector<std::vector<std::string>> parse_csv(const std::string& text) {
-  std::vector<std::vector<std::string>> rows(1);
-  std::string cell;
-  bool quoted = false;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') {
-        cell += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        cell += c;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      rows.back().push_back(cell);
-      cell.clear();
-    } else if (c == '\n') {
-      rows.back().push_back(cell);
-      cell.clear();
-      rows.emplace_back();
-    } else {
-      cell += c;
-    }
-  }
-  if (!cell.empty() || !rows.back().empty()) rows.back().push_back(cell);
-  if (rows.back().empty()) rows.pop_back();
-  return rows;
 }
 
 /// The whole text as a finite number, if it is one.
@@ -438,11 +408,7 @@ void TheTable3ReadingsAreWholeAndTheClosestReRuns() {
   const std::vector<std::vector<std::string>> csv = parse_csv(slurp(dir_ / "data/sure_table3_readings.csv"));
   ASSERT_GT(csv.size(), 2u);
   const std::vector<std::string>& h = csv[0];
-  const auto col = [&h](const std::string& name) {
-    const auto it = std::find(h.begin(), h.end(), name);
-    EXPECT_NE(it, h.end()) << name;
-    return static_cast<std::size_t>(it - h.begin());
-  };
+  const auto col = [&h](const std::string& name) { return column_index(h, name); };
   // Every combination of the axes once.
   std::set<std::string> axes[5], combos;
   const char* axis_names[5] = {"centre_m", "radius_m", "revolution_s", "sample_ms", "sensing"};
@@ -583,11 +549,7 @@ void TheDlccBandIsItsDrawsAndADrawReRuns() {
   const std::vector<std::vector<std::string>> pct = parse_csv(slurp(dir_ / "data/sure_dlcc_band_percentiles.csv"));
   const std::vector<std::vector<std::string>> bind = parse_csv(slurp(dir_ / "data/sure_dlcc_band_binding.csv"));
   ASSERT_EQ(pct.size(), 3u);
-  const auto col = [](const std::vector<std::string>& h, const std::string& name) {
-    const auto it = std::find(h.begin(), h.end(), name);
-    EXPECT_NE(it, h.end()) << name;
-    return static_cast<std::size_t>(it - h.begin());
-  };
+  const auto col = column_index;
   const char* keys[2] = {"ptp", "tracking"};
   const double paper[2] = {0.920, 0.700};  // Sections 6.2.1 and 6.2.2 of the paper
   std::vector<std::vector<std::string>> draws[2];
@@ -739,11 +701,7 @@ void EveryLawWithTunedGainsIsWholeAndTheTunedRowReRuns() {
   const std::vector<std::vector<std::string>> csv = parse_csv(slurp(dir_ / "data/sure_fair_laws.csv"));
   ASSERT_GT(csv.size(), 1u);
   const std::vector<std::string>& h = csv[0];
-  const auto col = [&h](const std::string& name) {
-    const auto it = std::find(h.begin(), h.end(), name);
-    EXPECT_NE(it, h.end()) << name;
-    return static_cast<std::size_t>(it - h.begin());
-  };
+  const auto col = [&h](const std::string& name) { return column_index(h, name); };
   std::set<std::string> rows, sensings;
   for (std::size_t i = 1; i < csv.size(); ++i) {
     rows.insert(csv[i][col("controller_type")] + "|" + csv[i][col("sensing")]);

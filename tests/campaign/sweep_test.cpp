@@ -20,12 +20,15 @@
 #include "ismc/core/errors.hpp"
 #include "ismc/io/scenario.hpp"
 #include "ismc/run/run.hpp"
+#include "csv_text.hpp"
 #include "program.hpp"
 
 namespace ismc {
 namespace {
 
 namespace fs = std::filesystem;
+using test::column_index;
+using test::parse_csv;
 using test::slurp;
 
 std::string fmt_name(const std::string& name) { return "ismc-sweep-test-" + name + "-" + std::to_string(::getpid()); }
@@ -55,36 +58,6 @@ fs::path write_spec(const fs::path& dir, const std::string& extra = "") {
   return p;
 }
 
-std::vector<std::vector<std::string>> rows_of(const std::string& csv) {
-  std::vector<std::vector<std::string>> rows;
-  std::stringstream ss(csv);
-  std::string line;
-  while (std::getline(ss, line)) {
-    std::vector<std::string> cells;
-    std::string cell;
-    bool quoted = false;
-    for (const char c : line) {
-      if (c == '"') {
-        quoted = !quoted;
-      } else if (c == ',' && !quoted) {
-        cells.push_back(cell);
-        cell.clear();
-      } else {
-        cell += c;
-      }
-    }
-    cells.push_back(cell);
-    rows.push_back(cells);
-  }
-  return rows;
-}
-
-std::size_t column(const std::vector<std::string>& head, const std::string& name) {
-  const auto it = std::find(head.begin(), head.end(), name);
-  EXPECT_NE(it, head.end()) << name;
-  return static_cast<std::size_t>(it - head.begin());
-}
-
 SweepReport sweep(const fs::path& spec, const fs::path& out, int threads, bool fresh = false) {
   SweepOptions o;
   o.out = out.string();
@@ -106,7 +79,7 @@ TEST(Sweep, RunsCsvIsTheSameOnOneAndThreeThreadsAndEachRowIsItsRun) {
   const std::string csv = slurp(a.runs_csv);
   EXPECT_EQ(csv, slurp(b.runs_csv));
 
-  const auto rows = rows_of(csv);
+  const auto rows = parse_csv(csv);
   ASSERT_EQ(rows.size(), 13u);
   const std::vector<std::string>& head = rows[0];
   EXPECT_EQ(head[0], "run");
@@ -123,15 +96,15 @@ TEST(Sweep, RunsCsvIsTheSameOnOneAndThreeThreadsAndEachRowIsItsRun) {
                                     {"sim.duration=0.4", "output.trajectory_csv=false", "controller.lambda=" + r[1],
                                      "plant.payload.mass=" + r[2], "controller.f_b=[" + r[3] + "," + r[4] + "]"});
   const ScenarioResult direct = run_scenario(sc);
-  EXPECT_EQ(std::stod(r[column(head, "max_ee_error")]), direct.max_ee_error);
-  EXPECT_EQ(std::stod(r[column(head, "rms_ee_error")]), direct.rms_ee_error);
-  EXPECT_EQ(std::stod(r[column(head, "chattering_index_2")]), direct.chattering_index(1));
-  EXPECT_EQ(std::stod(r[column(head, "max_abs_torque_1")]), direct.max_abs_torque(0));
+  EXPECT_EQ(std::stod(r[column_index(head, "max_ee_error")]), direct.max_ee_error);
+  EXPECT_EQ(std::stod(r[column_index(head, "rms_ee_error")]), direct.rms_ee_error);
+  EXPECT_EQ(std::stod(r[column_index(head, "chattering_index_2")]), direct.chattering_index(1));
+  EXPECT_EQ(std::stod(r[column_index(head, "max_abs_torque_1")]), direct.max_abs_torque(0));
 
   // summary.json: the median and the 95 % point of a metric are those of its column (linear interpolation).
   const nlohmann::json s = nlohmann::json::parse(slurp(a.summary_json));
   std::vector<double> v;
-  for (std::size_t i = 1; i < rows.size(); ++i) v.push_back(std::stod(rows[i][column(head, "rms_ee_error")]));
+  for (std::size_t i = 1; i < rows.size(); ++i) v.push_back(std::stod(rows[i][column_index(head, "rms_ee_error")]));
   std::sort(v.begin(), v.end());
   const double median = 0.5 * (v[5] + v[6]);
   const double p95 = v[10] + 0.45 * (v[11] - v[10]);  // position 0.95 * 11 = 10.45
@@ -198,7 +171,7 @@ TEST(Sweep, ARunTheReaderRefusesIsARowWithItsStatusAndTheOthersRun) {
   std::ofstream(spec) << "scenario: " << ISMC_SOURCE_DIR << "/examples/two_link_table3_ismc.yaml\n"
                       << "runs: 10\nset: [sim.duration=0.2]\nrandom: {plant.payload.mass: {normal: [0, 1]}}\n";
   const SweepReport r = sweep(spec, d / "out", 2);
-  const auto rows = rows_of(slurp(r.runs_csv));
+  const auto rows = parse_csv(slurp(r.runs_csv));
   std::size_t refused = 0;
   for (std::size_t i = 1; i < rows.size(); ++i) {
     const bool negative = std::stod(rows[i][1]) < 0.0;
@@ -225,15 +198,15 @@ TEST(Sweep, MeasureDlccGivesEachDrawTheCapacityOfItsOwnSearch) {
                       << "random: {plant.perturb.mass_scale: {uniform: [0.7, 1.3], per_joint: true}}\n";
   const SweepReport r = sweep(spec, d / "out", 2);
   ASSERT_EQ(r.ok, 3u);
-  const auto rows = rows_of(slurp(r.runs_csv));
+  const auto rows = parse_csv(slurp(r.runs_csv));
   ASSERT_EQ(rows.size(), 4u);
   const std::vector<std::string>& head = rows[0];
   const std::vector<std::string>& row = rows[2];
   const Scenario sc = load_scenario(
       ISMC_SOURCE_DIR "/examples/two_link_table3_ismc.yaml",
       {"sim.duration=2", "output.trajectory_csv=false",
-       "plant.perturb.mass_scale=[" + row[column(head, "plant.perturb.mass_scale_1")] + ", " +
-           row[column(head, "plant.perturb.mass_scale_2")] + "]"});
+       "plant.perturb.mass_scale=[" + row[column_index(head, "plant.perturb.mass_scale_1")] + ", " +
+           row[column_index(head, "plant.perturb.mass_scale_2")] + "]"});
   DlccOptions o;
   o.criterion = DlccCriterion::tracking;
   o.bound_m = default_bound_m(o.criterion);
@@ -242,13 +215,13 @@ TEST(Sweep, MeasureDlccGivesEachDrawTheCapacityOfItsOwnSearch) {
   o.max_kg = 100.0;
   o.threads = 1;
   const DlccResult direct = find_dlcc(sc, o);
-  EXPECT_EQ(std::stod(row[column(head, "dlcc_kg")]), direct.dlcc_kg);
-  EXPECT_EQ(std::stoi(row[column(head, "iterations")]), direct.iterations);
-  EXPECT_EQ(row[column(head, "binding")], to_string(direct.binding.constraint));
-  EXPECT_EQ(row[column(head, "bracketed")], "1");
+  EXPECT_EQ(std::stod(row[column_index(head, "dlcc_kg")]), direct.dlcc_kg);
+  EXPECT_EQ(std::stoi(row[column_index(head, "iterations")]), direct.iterations);
+  EXPECT_EQ(row[column_index(head, "binding")], to_string(direct.binding.constraint));
+  EXPECT_EQ(row[column_index(head, "bracketed")], "1");
   // The drawn plants differ, and so do their capacities.
-  EXPECT_NE(rows[1][column(head, "plant.perturb.mass_scale_1")], rows[2][column(head, "plant.perturb.mass_scale_1")]);
-  EXPECT_NE(rows[1][column(head, "dlcc_kg")], rows[2][column(head, "dlcc_kg")]);
+  EXPECT_NE(rows[1][column_index(head, "plant.perturb.mass_scale_1")], rows[2][column_index(head, "plant.perturb.mass_scale_1")]);
+  EXPECT_NE(rows[1][column_index(head, "dlcc_kg")], rows[2][column_index(head, "dlcc_kg")]);
 }
 
 }  // namespace
