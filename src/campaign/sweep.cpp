@@ -18,8 +18,10 @@
 #include <nlohmann/json.hpp>
 
 #include "ismc/analysis/dlcc.hpp"
+#include "ismc/campaign/percentile.hpp"
 #include "ismc/core/errors.hpp"
 #include "ismc/io/scenario.hpp"
+#include "ismc/io/staged_directory.hpp"
 #include "ismc/io/trajectory_csv.hpp"
 #include "ismc/io/yaml_util.hpp"
 #include "ismc/run/parallel.hpp"
@@ -75,29 +77,25 @@ std::string json_cell(const nlohmann::json& v) {
   return "";
 }
 
-/// The columns of runs.csv after `run`: the swept keys (per joint: key_1 .. key_n) and their value cells.
-void value_columns(const SweepSpec& spec, int dof, std::vector<std::string>* names, std::size_t run,
-                   std::vector<std::string>* cells) {
-  for (const SweepGridAxis& g : spec.grid) {
-    if (names) names->push_back(g.key);
-  }
+/// The names of the swept keys' columns: a key, or key_1 .. key_n for a per-joint draw.
+std::vector<std::string> value_names(const SweepSpec& spec, int dof) {
+  std::vector<std::string> names;
+  for (const SweepGridAxis& g : spec.grid) names.push_back(g.key);
   for (const SweepRandomAxis& r : spec.random) {
-    if (!names) break;
-    if (!r.per_joint) {
-      names->push_back(r.key);
-      continue;
-    }
-    for (int j = 0; j < dof; ++j) names->push_back(fmt::format("{}_{}", r.key, j + 1));
+    if (!r.per_joint) names.push_back(r.key);
+    for (int j = 0; r.per_joint && j < dof; ++j) names.push_back(fmt::format("{}_{}", r.key, j + 1));
   }
-  if (!cells) return;
+  return names;
+}
+
+/// The cells of those columns for run `run` (a grid value as written, a draw as its shortest decimal).
+void value_cells(const SweepSpec& spec, int dof, std::size_t run, std::vector<std::string>& cells) {
   const std::vector<std::string> v = spec.values(run, dof);
-  for (std::size_t i = 0; i < spec.grid.size(); ++i) cells->push_back(csv_cell(v[i]));
+  for (std::size_t i = 0; i < spec.grid.size(); ++i) cells.push_back(csv_cell(v[i]));
   for (std::size_t a = 0; a < spec.random.size(); ++a) {
-    if (!spec.random[a].per_joint) {
-      cells->push_back(yaml::format_number(spec.draw(run, a, 0)));
-      continue;
-    }
-    for (int j = 0; j < dof; ++j) cells->push_back(yaml::format_number(spec.draw(run, a, j + 1)));
+    if (!spec.random[a].per_joint) cells.push_back(yaml::format_number(spec.draw(run, a, 0)));
+    for (int j = 0; spec.random[a].per_joint && j < dof; ++j)
+      cells.push_back(yaml::format_number(spec.draw(run, a, j + 1)));
   }
 }
 
@@ -121,12 +119,8 @@ std::vector<std::string> metric_columns(int dof, SweepMeasure measure) {
 }
 
 nlohmann::json read_record(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) output_error(p, "cannot read the run's record");
-  std::stringstream ss;
-  ss << in.rdbuf();
   try {
-    return nlohmann::json::parse(ss.str());
+    return nlohmann::json::parse(report::read_bytes(p));
   } catch (const nlohmann::json::exception& e) {
     output_error(p, fmt::format("not a run record ({})", e.what()));
   }
@@ -150,14 +144,6 @@ void metric_cells(const nlohmann::json& rec, int dof, SweepMeasure measure, std:
   cells.push_back(s && s->contains("fail_quantity") ? json_cell((*s)["fail_quantity"]) : "");
 }
 
-/// Linear interpolation between order statistics (the default of numpy.percentile); v sorted, not empty.
-double percentile(const std::vector<double>& v, double p) {
-  const double x = p / 100.0 * static_cast<double>(v.size() - 1);
-  const std::size_t i = static_cast<std::size_t>(std::floor(x));
-  if (i + 1 >= v.size()) return v.back();
-  return v[i] + (x - static_cast<double>(i)) * (v[i + 1] - v[i]);
-}
-
 nlohmann::json statistics(std::vector<double> v) {
   nlohmann::json j;
   j["count"] = v.size();
@@ -171,9 +157,33 @@ nlohmann::json statistics(std::vector<double> v) {
   j["mean"] = mean;
   j["std"] = v.size() > 1 ? std::sqrt(var / static_cast<double>(v.size() - 1)) : 0.0;
   j["min"] = v.front();
-  for (const int p : {5, 25, 50, 75, 95}) j[fmt::format("p{}", p)] = percentile(v, p);
+  for (const int p : {5, 25, 50, 75, 95}) j[fmt::format("p{}", p)] = percentile_of_sorted(v, p);
   j["max"] = v.back();
   return j;
+}
+
+/// The DLCC options of a run of a `measure: dlcc` sweep: the spec's, with the criterion and bound of the run's
+/// scenario where the spec gives none.
+DlccOptions dlcc_options(const SweepSpec& spec, const Scenario& sc) {
+  DlccOptions d = spec.dlcc;
+  if (!spec.dlcc_criterion_given) d.criterion = default_criterion(sc);
+  if (!spec.dlcc_bound_given) d.bound_m = default_bound_m(d.criterion);
+  return d;
+}
+
+/// A search's record: the columns of kDlccColumns and the criterion it ran.
+nlohmann::json dlcc_record(const DlccResult& res) {
+  return {{"criterion", to_string(res.criterion)},
+          {"bound", res.bound_m},
+          {"dlcc_kg", res.dlcc_kg},
+          {"first_fail_kg", res.bracketed ? nlohmann::json(res.first_fail_kg) : nlohmann::json()},
+          {"bracketed", res.bracketed ? 1 : 0},
+          {"zero_payload_fails", res.zero_payload_fails ? 1 : 0},
+          {"non_monotonic", res.non_monotonic ? 1 : 0},
+          {"binding", to_string(res.binding.constraint)},
+          {"binding_joint", res.binding.joint},
+          {"binding_time", res.binding.time_s},
+          {"iterations", res.iterations}};
 }
 
 /// Makes (or reuses) the output folder: refuses a folder it did not write and one of another spec.
@@ -229,35 +239,65 @@ std::vector<char> finished_runs(const fs::path& out, std::size_t count) {
 
 }  // namespace
 
-std::string assemble_runs_csv(const SweepSpec& spec, int dof, const std::string& out_dir) {
-  std::vector<std::string> head{"run"};
-  value_columns(spec, dof, &head, 0, nullptr);
-  head.emplace_back("status");
-  for (std::string& m : metric_columns(dof, spec.measure)) head.push_back(std::move(m));
-  std::string csv;
-  for (std::size_t i = 0; i < head.size(); ++i) csv += (i ? "," : "") + head[i];
-  csv += '\n';
-  std::vector<std::string> cells;
+namespace {
+
+/// runs.csv in memory, read once from the run records: the header and each run's cells (run, the swept
+/// values, status, the metrics).
+struct RunsTable {
+  std::vector<std::string> head;
+  std::size_t values = 0;  ///< the number of swept-value columns (after `run`); status follows them
+  std::vector<std::vector<std::string>> rows;
+  std::string first_refusal;  ///< the message of the first run the reader refused
+
+  std::string csv() const {
+    std::string out;
+    const auto line = [&out](const std::vector<std::string>& cells) {
+      for (std::size_t i = 0; i < cells.size(); ++i) {
+        if (i > 0) out += ',';
+        out += cells[i];
+      }
+      out += '\n';
+    };
+    line(head);
+    for (const std::vector<std::string>& row : rows) line(row);
+    return out;
+  }
+};
+
+RunsTable read_runs(const SweepSpec& spec, int dof, const fs::path& out) {
+  RunsTable t;
+  t.head = {"run"};
+  for (std::string& v : value_names(spec, dof)) t.head.push_back(std::move(v));
+  t.values = t.head.size() - 1;
+  t.head.emplace_back("status");
+  for (std::string& m : metric_columns(dof, spec.measure)) t.head.push_back(std::move(m));
+  t.rows.reserve(spec.run_count());
   for (std::size_t r = 0; r < spec.run_count(); ++r) {
-    const fs::path p = fs::path(out_dir) / "runs" / record_name(r);
+    const fs::path p = out / "runs" / record_name(r);
     if (!fs::exists(p)) output_error(p, fmt::format("run {} has no record (the sweep is not complete)", r));
     const nlohmann::json rec = read_record(p);
-    cells.clear();
+    const std::string status = rec.value("status", std::string("?"));
+    if (status == "refused" && t.first_refusal.empty()) t.first_refusal = rec.value("message", std::string());
+    std::vector<std::string>& cells = t.rows.emplace_back();
     cells.push_back(fmt::format("{}", r));
-    value_columns(spec, dof, nullptr, r, &cells);
-    cells.push_back(csv_cell(rec.value("status", std::string("?"))));
+    value_cells(spec, dof, r, cells);
+    cells.push_back(csv_cell(status));
     metric_cells(rec, dof, spec.measure, cells);
-    for (std::size_t i = 0; i < cells.size(); ++i) csv += (i ? "," : "") + cells[i];
-    csv += '\n';
   }
-  return csv;
+  return t;
+}
+
+}  // namespace
+
+std::string assemble_runs_csv(const SweepSpec& spec, int dof, const std::string& out_dir) {
+  return read_runs(spec, dof, out_dir).csv();
 }
 
 SweepReport run_sweep(const SweepSpec& spec, const SweepOptions& o, const MpiSession& mpi) {
   const auto start = std::chrono::steady_clock::now();
   const std::string text = yaml::read_text_file(spec.scenario_path, "the sweep's scenario");
-  std::string base = fs::path(spec.scenario_path).parent_path().string();
-  if (base.empty()) base = ".";
+  const fs::path folder = fs::path(spec.scenario_path).parent_path();
+  const std::string base = folder.empty() ? std::string(".") : folder.string();  // as load_scenario() takes it
   std::vector<std::string> common = spec.fixed;
   common.insert(common.end(), o.sets.begin(), o.sets.end());
   const std::size_t count = spec.run_count();
@@ -290,40 +330,22 @@ SweepReport run_sweep(const SweepSpec& spec, const SweepOptions& o, const MpiSes
   std::mutex print_lock;
   const auto body = [&](std::size_t i, int worker) {
     const std::size_t run = todo[i];
+    const std::vector<std::string> axes = spec.axis_overrides(run, dof);
     std::vector<std::string> ov = common;
-    const std::vector<std::string> axes = spec.overrides(run, dof);
-    ov.insert(ov.end(), axes.begin() + static_cast<std::ptrdiff_t>(spec.fixed.size()), axes.end());
-    nlohmann::json rec;
-    rec["run"] = run;
-    rec["overrides"] = std::vector<std::string>(axes.begin() + static_cast<std::ptrdiff_t>(spec.fixed.size()),
-                                                axes.end());
+    ov.insert(ov.end(), axes.begin(), axes.end());
+    nlohmann::json rec = {{"run", run}, {"overrides", axes}};
     try {
       const Scenario sc = parse_scenario(text, spec.scenario_path, base, ov);
       if (spec.measure == SweepMeasure::dlcc) {
-        DlccOptions d = spec.dlcc;
-        if (!spec.dlcc_criterion_given) d.criterion = default_criterion(sc);
-        if (!spec.dlcc_bound_given) d.bound_m = default_bound_m(d.criterion);
-        const DlccResult res = find_dlcc(sc, d);
         rec["status"] = "ok";
-        rec["dlcc"] = {{"criterion", to_string(res.criterion)},
-                       {"bound", res.bound_m},
-                       {"dlcc_kg", res.dlcc_kg},
-                       {"first_fail_kg", res.bracketed ? nlohmann::json(res.first_fail_kg) : nlohmann::json()},
-                       {"bracketed", res.bracketed ? 1 : 0},
-                       {"zero_payload_fails", res.zero_payload_fails ? 1 : 0},
-                       {"non_monotonic", res.non_monotonic ? 1 : 0},
-                       {"binding", to_string(res.binding.constraint)},
-                       {"binding_joint", res.binding.joint},
-                       {"binding_time", res.binding.time_s},
-                       {"iterations", res.iterations}};
-        write_file_atomic((out / "runs" / record_name(run)).string(), rec.dump(1) + "\n");
-        return;
+        rec["dlcc"] = dlcc_record(find_dlcc(sc, dlcc_options(spec, sc)));
+      } else {
+        Trace& tr = traces[static_cast<std::size_t>(worker)];
+        const ScenarioResult r = run_scenario(sc, spec.traces ? &tr : nullptr);
+        if (spec.traces) write_trajectory_csv((out / "traces" / fmt::format("run-{:07d}.csv", run)).string(), tr);
+        rec["status"] = r.status;
+        rec["summary"] = summary_json(sc, r);
       }
-      Trace& tr = traces[static_cast<std::size_t>(worker)];
-      const ScenarioResult r = run_scenario(sc, spec.traces ? &tr : nullptr);
-      if (spec.traces) write_trajectory_csv((out / "traces" / fmt::format("run-{:07d}.csv", run)).string(), tr);
-      rec["status"] = r.status;
-      rec["summary"] = summary_json(sc, r);
     } catch (const InputError& e) {
       if (e.kind() != ErrorKind::bad_file && e.kind() != ErrorKind::usage) throw;
       rec["status"] = "refused";
@@ -331,6 +353,7 @@ SweepReport run_sweep(const SweepSpec& spec, const SweepOptions& o, const MpiSes
     }
     write_file_atomic((out / "runs" / record_name(run)).string(), rec.dump(1) + "\n");
   };
+
   const ParallelProgress progress = [&](std::size_t finished, std::size_t total, std::size_t) {
     if (!o.progress) return;
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -358,7 +381,8 @@ SweepReport run_sweep(const SweepSpec& spec, const SweepOptions& o, const MpiSes
     rep.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return rep;
   }
-  const std::string csv = assemble_runs_csv(spec, dof, o.out);
+  const RunsTable table = read_runs(spec, dof, out);
+  rep.first_refusal = table.first_refusal;
 
   // summary.json: statuses and the statistics of every numeric column over the runs that finished ok.
   nlohmann::json sum;
@@ -370,40 +394,30 @@ SweepReport run_sweep(const SweepSpec& spec, const SweepOptions& o, const MpiSes
   sum["grid_points"] = spec.grid_points();
   sum["draws_per_point"] = spec.draws;
   sum["keys"] = spec.keys();
-  std::vector<std::string> head{"run"};
-  value_columns(spec, dof, &head, 0, nullptr);
-  const std::size_t n_values = head.size() - 1;
-  const std::vector<std::string> mcols = metric_columns(dof, spec.measure);
-  std::vector<std::vector<double>> values(n_values + mcols.size());
+  const std::size_t status_col = 1 + table.values;
+  std::vector<std::vector<double>> numbers(table.head.size());  // by column; run and status stay empty
   std::map<std::string, std::size_t> statuses;
-  std::vector<std::string> cells;
   std::size_t ok = 0;
-  for (std::size_t r = 0; r < count; ++r) {
-    const nlohmann::json rec = read_record(out / "runs" / record_name(r));
-    const std::string st = rec.value("status", std::string("?"));
-    ++statuses[st];
-    if (st == "refused" && rep.first_refusal.empty()) rep.first_refusal = rec.value("message", std::string());
-    if (st != "ok") continue;
+  for (const std::vector<std::string>& row : table.rows) {
+    ++statuses[row[status_col]];
+    if (row[status_col] != "ok") continue;
     ++ok;
-    cells.clear();
-    value_columns(spec, dof, nullptr, r, &cells);
-    metric_cells(rec, dof, spec.measure, cells);
-    for (std::size_t c = 0; c < cells.size() && c < values.size(); ++c) {
-      double v = 0.0;
-      const char* b = cells[c].c_str();
+    for (std::size_t c = 1; c < row.size(); ++c) {
+      if (c == status_col) continue;
+      const char* b = row[c].c_str();
       char* e = nullptr;
-      v = std::strtod(b, &e);
-      if (e != b && *e == '\0') values[c].push_back(v);
+      const double v = std::strtod(b, &e);
+      if (e != b && *e == '\0') numbers[c].push_back(v);
     }
   }
   sum["status_counts"] = statuses;
   if (!rep.first_refusal.empty()) sum["first_refusal"] = rep.first_refusal;
   sum["ok"] = ok;
   nlohmann::json params, metrics;
-  for (std::size_t c = 0; c < n_values; ++c)
-    if (!values[c].empty()) params[head[c + 1]] = statistics(values[c]);
-  for (std::size_t c = 0; c < mcols.size(); ++c)
-    if (!values[n_values + c].empty()) metrics[mcols[c]] = statistics(values[n_values + c]);
+  for (std::size_t c = 1; c < table.head.size(); ++c) {
+    if (numbers[c].empty()) continue;
+    (c < status_col ? params : metrics)[table.head[c]] = statistics(numbers[c]);
+  }
   sum["parameters"] = params;
   sum["metrics"] = metrics;
   sum["threads"] = threads;
@@ -416,7 +430,7 @@ SweepReport run_sweep(const SweepSpec& spec, const SweepOptions& o, const MpiSes
 
   rep.runs_csv = (out / "runs.csv").string();
   rep.summary_json = (out / "summary.json").string();
-  write_file_atomic(rep.runs_csv, csv);
+  write_file_atomic(rep.runs_csv, table.csv());
   rep.ok = ok;
   rep.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   sum["wall_time"] = rep.wall_time_s;

@@ -12,6 +12,7 @@
 #include <fmt/ranges.h>
 #include <nlopt.hpp>
 
+#include "ismc/campaign/percentile.hpp"
 #include "ismc/control/registry.hpp"
 #include "ismc/core/errors.hpp"
 #include "ismc/io/yaml_util.hpp"
@@ -189,10 +190,7 @@ double aggregate(std::vector<double> v, TuneAggregate a, bool larger_is_better) 
     }
     case TuneAggregate::p90: {
       std::sort(v.begin(), v.end());
-      const double pos = (larger_is_better ? 0.1 : 0.9) * static_cast<double>(v.size() - 1);
-      const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
-      const std::size_t hi = std::min(lo + 1, v.size() - 1);
-      return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+      return percentile_of_sorted(v, larger_is_better ? 10.0 : 90.0);
     }
   }
   return kNaN;

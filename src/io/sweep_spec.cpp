@@ -162,15 +162,13 @@ double SweepSpec::draw(std::size_t run, std::size_t axis, int joint) const noexc
 }
 
 std::vector<std::string> SweepSpec::values(std::size_t run, int dof) const {
-  std::vector<std::string> v;
   std::size_t point = run / static_cast<std::size_t>(draws);
-  std::vector<std::string> g(grid.size());
+  std::vector<std::string> v(grid.size());  // the grid point's values, the last axis fastest
   for (std::size_t i = grid.size(); i-- > 0;) {
     const std::size_t n = grid[i].values.size();
-    g[i] = grid[i].values[point % n];
+    v[i] = grid[i].values[point % n];
     point /= n;
   }
-  v = std::move(g);
   for (std::size_t a = 0; a < random.size(); ++a) {
     if (!random[a].per_joint) {
       v.push_back(yaml::format_number(draw(run, a, 0)));
@@ -183,10 +181,16 @@ std::vector<std::string> SweepSpec::values(std::size_t run, int dof) const {
   return v;
 }
 
-std::vector<std::string> SweepSpec::overrides(std::size_t run, int dof) const {
-  std::vector<std::string> o = fixed;
+std::vector<std::string> SweepSpec::axis_overrides(std::size_t run, int dof) const {
+  std::vector<std::string> o;
   const std::vector<std::string> k = keys(), v = values(run, dof);
   for (std::size_t i = 0; i < k.size(); ++i) o.push_back(k[i] + "=" + v[i]);
+  return o;
+}
+
+std::vector<std::string> SweepSpec::overrides(std::size_t run, int dof) const {
+  std::vector<std::string> o = fixed;
+  for (std::string& a : axis_overrides(run, dof)) o.push_back(std::move(a));
   return o;
 }
 

@@ -15,6 +15,7 @@
 
 #include <fmt/format.h>
 
+#include "ismc/campaign/percentile.hpp"
 #include "ismc/run/parallel.hpp"
 
 namespace ismc::reproduce {
@@ -521,14 +522,6 @@ void compute_band(DlccBand& b, const Results& r, int threads, bool progress) {
 
 // ---- 8.2: the text, the tables, the figure and the data ------------------------------------------------------
 
-/// Linear interpolation between the order statistics of sorted v (numpy's default; summary.json's); v not empty.
-double percentile_of(const std::vector<double>& v, double p) {
-  const double x = p / 100.0 * static_cast<double>(v.size() - 1);
-  const std::size_t i = static_cast<std::size_t>(std::floor(x));
-  if (i + 1 >= v.size()) return v.back();
-  return v[i] + (x - static_cast<double>(i)) * (v[i + 1] - v[i]);
-}
-
 struct BandStats {
   std::vector<double> sorted;  ///< the capacities of the draws whose search was computed, ascending
   double low = 0.0, mid = 0.0, high = 0.0;
@@ -556,9 +549,9 @@ BandStats band_stats(const DlccBandCase& c) {
   }
   std::sort(s.sorted.begin(), s.sorted.end());
   if (!s.empty()) {
-    s.low = percentile_of(s.sorted, kBandLow);
-    s.mid = percentile_of(s.sorted, kBandMid);
-    s.high = percentile_of(s.sorted, kBandHigh);
+    s.low = percentile_of_sorted(s.sorted, kBandLow);
+    s.mid = percentile_of_sorted(s.sorted, kBandMid);
+    s.high = percentile_of_sorted(s.sorted, kBandHigh);
   }
   return s;
 }

@@ -88,7 +88,9 @@ struct SweepSpec {
   std::vector<std::string> values(std::size_t run, int dof) const;
   /// The per-joint random draws as numbers: joint j of axis `axis` of run `run`.
   double draw(std::size_t run, std::size_t axis, int joint) const noexcept;
-  /// The overrides of run `run`: fixed first, then "key=value" for each swept key.
+  /// "key=value" for each swept key of run `run`.
+  std::vector<std::string> axis_overrides(std::size_t run, int dof) const;
+  /// The overrides of run `run`: fixed first, then axis_overrides().
   std::vector<std::string> overrides(std::size_t run, int dof) const;
   /// Everything that decides the runs, as one text (the scenario path, seed, counts, axes, measure): two specs
   /// with the same text make the same runs.
