@@ -27,7 +27,7 @@ template <typename S, int N> void mass_matrix_cached(const Model<S, N>& model, D
     data.crb_h[k] = b.first_moment;
     data.crb_I[k] = b.inertia_origin;
   }
-  for (int i = N - 1; i > 0; --i) {
+  for (int i = N - 1; i > 1; --i) {
     const auto k = static_cast<std::size_t>(i);
     const Mat3<S>& R = data.R_rel[k];
     const Vec3<S>& p = model.fixed(i).p;
@@ -48,6 +48,17 @@ template <typename S, int N> void mass_matrix_cached(const Model<S, N>& model, D
     data.crb_mass[k - 1] += m;
     data.crb_h[k - 1] += m * p + h;
   }
+  if constexpr (N > 1) {
+    // Into frame 0 only I(2, 2) is needed, M(0, 0) being column 0's one entry (crb_*[0] keep body 0's own
+    // mass and first moment): the same operations as above for that entry.
+    const Mat3<S>& R = data.R_rel[1];
+    const Vec3<S>& p = model.fixed(1).p;
+    const S m = data.crb_mass[1];
+    const Vec3<S> h = R * data.crb_h[1];
+    const Vec3<S> u = (m / S(2)) * p + h;
+    const Mat3<S> T = R * data.crb_I[1];
+    data.crb_I[0](2, 2) += T.row(2).dot(R.row(2)) - (p(2) * u(2) + u(2) * p(2)) + S(2) * p.dot(u);
+  }
   // Column i: the wrench (f, n about the origin of frame i) that gives composite body i a unit acceleration
   // about its joint axis z: f = z x h, n = I z. Carried back to every joint j < i and projected on its axis.
   // The loops run over j outside and the columns inside, so that the columns' independent chains of
@@ -60,7 +71,7 @@ template <typename S, int N> void mass_matrix_cached(const Model<S, N>& model, D
     n[k] = data.crb_I[k].col(2);
     data.M(i, i) = n[k].z() + model.armature()(i);
   }
-  for (int j = N - 1; j > 0; --j) {
+  for (int j = N - 1; j > 1; --j) {
     const auto kj = static_cast<std::size_t>(j);
     const Mat3<S>& R = data.R_rel[kj];
     const Vec3<S>& p = model.fixed(j).p;
@@ -70,6 +81,19 @@ template <typename S, int N> void mass_matrix_cached(const Model<S, N>& model, D
       n[k] = R * n[k] + p.cross(f[k]);
       data.M(j - 1, i) = n[k].z();
       data.M(i, j - 1) = n[k].z();
+    }
+  }
+  if constexpr (N > 1) {
+    // Row 0 needs only the z components of the last transfer: (R_1 n + p_1 x (R_1 f)).z, the same
+    // operations as above for that component.
+    const Mat3<S>& R = data.R_rel[1];
+    const Vec3<S>& p = model.fixed(1).p;
+    for (int i = 1; i < N; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      const Vec3<S> fr = R * f[k];
+      const S v = (R * n[k] + p.cross(fr)).z();
+      data.M(0, i) = v;
+      data.M(i, 0) = v;
     }
   }
 }
