@@ -67,10 +67,10 @@ target_link_libraries(ismc_fw_app PUBLIC ismc_fw_options)
 # does no I/O and reads no file format. The check below runs the compiler's dependency output over every
 # firmware source and fails the build when any other header of include/ismc/ appears.
 set(ISMC_MCU_SAFE_HEADERS
-  ismc/core/fast_math.hpp ismc/core/status.hpp ismc/core/types.hpp
+  ismc/core/fast_math.hpp ismc/core/fixed_point.hpp ismc/core/status.hpp ismc/core/types.hpp
   ismc/model/model.hpp ismc/model/link.hpp ismc/model/data.hpp ismc/model/iust6r_table.hpp
   ismc/kinematics/forward_kinematics.hpp
-  ismc/dynamics/rnea.hpp ismc/dynamics/bias.hpp
+  ismc/dynamics/rnea.hpp ismc/dynamics/rnea_fixed.hpp ismc/dynamics/bias.hpp
   ismc/control/controller.hpp ismc/control/params.hpp ismc/control/mass_times.hpp
   ismc/control/pd_gravity.hpp ismc/control/computed_torque.hpp ismc/control/smc.hpp
   ismc/control/boundary_layer_smc.hpp ismc/control/ismc.hpp ismc/control/registry.hpp

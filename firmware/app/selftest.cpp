@@ -11,6 +11,7 @@
 #include "ismc/core/fast_math.hpp"
 #include "ismc/dynamics/bias.hpp"
 #include "ismc/dynamics/rnea.hpp"
+#include "ismc/dynamics/rnea_fixed.hpp"
 
 namespace ismc::firmware {
 
@@ -147,11 +148,18 @@ bool report_breakdown(const App& a, Text& t, const StepRun& r) noexcept {
   std::uint32_t t1 = hal::cost_now();
   const VecN<float, 6> acc = law_acc(p, in, out.s);
   std::uint32_t t2 = hal::cost_now();
-  if constexpr (kControllerType == ControllerType::pd)
-    gravity(model, g_data, in.q);
-  else
-    rnea(model, g_data, in.q, in.qd, acc);
+  // The pass the controllers run on the board: the fixed-point one (dynamics/rnea_fixed.hpp), which falls
+  // back to the float pass outside its envelope; g_data.tau gets its torque.
+  const RneaFixed<6> fixed_pass(model);
+  std::uint32_t t2b = hal::cost_now();
+  const VecN<float, 6> zero = VecN<float, 6>::Zero();
+  if constexpr (kControllerType == ControllerType::pd) {
+    if (!fixed_pass.compute(in.q, zero, zero, g_data.tau)) gravity(model, g_data, in.q);
+  } else {
+    if (!fixed_pass.compute(in.q, in.qd, acc, g_data.tau)) rnea(model, g_data, in.q, in.qd, acc);
+  }
   std::uint32_t t3 = hal::cost_now();
+  t2 = t2b;
   const VecN<float, 6> w = law_w(p, out.s);
   std::uint32_t t4 = hal::cost_now();
   const std::uint32_t rot = App::scale(t1 - t0), dyn = App::scale(t3 - t2), law_w = kIsmc ? App::scale(t4 - t3) : 0u;

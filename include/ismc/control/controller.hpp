@@ -17,6 +17,7 @@
 #include <cmath>
 #include <concepts>
 #include <cstdint>
+#include <type_traits>
 
 #include "ismc/control/mass_times.hpp"
 #include "ismc/control/params.hpp"
@@ -24,6 +25,7 @@
 #include "ismc/core/status.hpp"
 #include "ismc/core/types.hpp"
 #include "ismc/dynamics/rnea.hpp"
+#include "ismc/dynamics/rnea_fixed.hpp"
 #include "ismc/model/data.hpp"
 #include "ismc/model/model.hpp"
 
@@ -158,7 +160,7 @@ template <typename S, int N, typename P> class ControllerBase {
   /// Parameters that fail validate() are kept, and every update() then refuses with their status (so a
   /// NaN gain from a link or a file ends in a zero torque, never in a NaN one).
   ControllerBase(const Model<S, N>& nominal, const P& params)
-      : model_(nominal), data_(model_), params_(params), params_status_(params.validate()) {}
+      : model_(nominal), data_(model_), fixed_(model_), params_(params), params_status_(params.validate()) {}
   /// A temporary model would dangle: the controller keeps a reference.
   ControllerBase(Model<S, N>&&, const P&) = delete;
 
@@ -220,10 +222,15 @@ template <typename S, int N, typename P> class ControllerBase {
   /// The model-based laws' torque: tau = c^ + g^ + M^ (a_eq + a_corr) as one Newton-Euler pass
   /// rnea(q, qd, a_eq + a_corr); with the split on, tau_corr = M^ a_corr by mass_times_cached (reusing the
   /// pass's joint rotations) and tau_eq = tau - tau_corr, so tau = tau_eq + tau_corr up to one rounding.
+  /// In float (the board, and its host twin) the pass is the fixed-point one of dynamics/rnea_fixed.hpp
+  /// whenever the model fits its formats and the sample lies in its envelope, else the float pass.
   void model_based_torque(const ControlInput<S, N>& in, const VecN<S, N>& a_eq, const VecN<S, N>& a_corr,
                           ControlOutput<S, N>& out) noexcept {
-    out.tau = rnea(model_, data_, in.q, in.qd, VecN<S, N>(a_eq + a_corr));
+    bool done = false;
+    if constexpr (kFixedPass) done = fixed_.compute(in.q, in.qd, a_eq, out.tau, &a_corr);
+    if (!done) out.tau = rnea(model_, data_, in.q, in.qd, VecN<S, N>(a_eq + a_corr));
     if (torque_split_) {
+      if constexpr (kFixedPass) detail::update_joint_rotations(model_, data_, in.q);  // the fixed pass leaves data_ alone
       out.tau_corr = mass_times_cached(model_, data_, a_corr);
       out.tau_eq = out.tau - out.tau_corr;
       out.flags.split_valid = true;
@@ -232,6 +239,12 @@ template <typename S, int N, typename P> class ControllerBase {
       out.tau_eq.setZero();
     }
   }
+  /// tau = rnea(q, qd, qdd) of the nominal model: the fixed-point pass in float where it applies (above).
+  void inverse_dynamics(const VecN<S, N>& q, const VecN<S, N>& qd, const VecN<S, N>& qdd, VecN<S, N>& tau) noexcept {
+    if constexpr (kFixedPass)
+      if (fixed_.compute(q, qd, qdd, tau)) return;
+    tau = rnea(model_, data_, q, qd, qdd);
+  }
   Status reject(ControlOutput<S, N>& out, Status st) noexcept {
     out.set_zero();
     out.flags.rejected = true;
@@ -239,8 +252,16 @@ template <typename S, int N, typename P> class ControllerBase {
     return st;
   }
 
+  /// The fixed-point pass is the board's (float) arithmetic; double keeps the float-free kernels of rnea.hpp.
+  static constexpr bool kFixedPass = std::is_same_v<S, float>;
+  struct NoFixedPass {
+    explicit NoFixedPass(const Model<S, N>&) noexcept {}
+  };
+
   const Model<S, N>& model_;  ///< the nominal model (not owned)
   Data<S, N> data_;
+  /// The nominal model's fixed-point constants (float only; built once, from model_).
+  [[no_unique_address]] std::conditional_t<kFixedPass, RneaFixed<N>, NoFixedPass> fixed_;
   P params_;
   Status params_status_ = Status::ok;
   bool torque_split_ = true;
