@@ -15,6 +15,8 @@
 /// = c^ + g^ + M^ (qdd_des - Lambda e_dot); flags.outside_layer bit i when |s_i| >= eps_i.
 
 #include <array>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 
@@ -30,6 +32,14 @@ namespace detail {
 template <typename S> constexpr S ismc_exp_cut() noexcept { return sizeof(S) <= 4 ? S(87) : S(708); }
 /// tanh(x) rounds to exactly 1 in S beyond this x (1 - tanh x ~ 2 exp(-2x) < half an ulp below 1).
 template <typename S> constexpr S ismc_tanh_cut() noexcept { return sizeof(S) <= 4 ? S(9.1) : S(19.1); }
+
+/// a > b for a, b >= +0 (or a NaN a): in float an integer comparison of the bits (the IEEE order for
+/// non-negative numbers; a NaN compares above every number), no soft-float call; in double the comparison.
+inline bool gt_nonneg(float a, float b) noexcept { return std::bit_cast<std::uint32_t>(a) > std::bit_cast<std::uint32_t>(b); }
+inline bool gt_nonneg(double a, double b) noexcept { return a > b; }
+/// The sign bit of x (true for -0 and negative numbers).
+inline bool sign_bit(float x) noexcept { return (std::bit_cast<std::uint32_t>(x) >> 31) != 0; }
+inline bool sign_bit(double x) noexcept { return std::signbit(x); }
 
 /// tanh(y) for y >= 0: math::tanh (std::tanh in double; in float the integer implementation of
 /// core/fast_math.hpp, within 1 ulp, about a hundred instructions on the Cortex-M3 instead of ~2000 for
@@ -59,6 +69,25 @@ template <typename S> S ismc_w(S s, S f_b, S alpha, S beta, S gamma, S eps) noex
   const S th = detail::tanh_nonneg<S>(a / eps);  // a / eps in (0, inf]
   const S mag = (f_b + alpha * ex) * th + gamma * a;
   return s > S(0) ? mag : -mag;
+}
+
+/// w(s) of eq. (3.4) as ismc_w, with two constants of the joint kept by the caller: inv_eps = 1 / eps and
+/// x_exp = beta / ismc_exp_cut (exp(-beta/|s|) is taken as 0 for |s| <= x_exp). One division (beta / |s|, only
+/// while the exponential is on) instead of two, and no product where a factor is exactly 0 or 1. The board's
+/// form (Ismc<float>); the double controller keeps ismc_w.
+/// In float the comparisons of non-negative numbers are integer comparisons of their bits (the same order for
+/// IEEE numbers >= +0; a NaN compares above every number and stays NaN through the formula), and the sign of s
+/// its sign bit: each saves a soft-float comparison of 20-30 instructions.
+template <typename S> S ismc_w_kept(S s, S f_b, S alpha, S beta, S gamma, S inv_eps, S x_exp) noexcept {
+  using std::abs;
+  const S a = abs(s);
+  if (!detail::gt_nonneg(a, S(0))) return s;  // +-0
+  S level = f_b;
+  if (detail::gt_nonneg(a, x_exp)) level += alpha * math::exp(S(-(beta / a)));
+  const S y = a * inv_eps;
+  S mag = detail::gt_nonneg(y, detail::ismc_tanh_cut<S>()) ? level : level * math::tanh(y);
+  if (detail::gt_nonneg(gamma, S(0))) mag += gamma * a;
+  return detail::sign_bit(s) ? -mag : mag;
 }
 
 /// The implicit ISMC correction of one joint (controller.hpp, kDiscretizations): the root sigma of
@@ -207,7 +236,10 @@ template <typename S, int N> class Ismc : public detail::ControllerBase<S, N, Is
   static constexpr const char* kName = "ismc";
   using Params = IsmcParams<S, N>;
 
-  Ismc(const Model<S, N>& nominal, const Params& params) : Base(nominal, params) { implicit_mask_ = mask_of(params); }
+  Ismc(const Model<S, N>& nominal, const Params& params) : Base(nominal, params) {
+    implicit_mask_ = mask_of(params);
+    keep_constants(params);
+  }
   Ismc(Model<S, N>&&, const Params&) = delete;  ///< the model must outlive the controller
 
   Status update(const ControlInput<S, N>& in, ControlOutput<S, N>& out) noexcept {
@@ -220,9 +252,11 @@ template <typename S, int N> class Ismc : public detail::ControllerBase<S, N, Is
     for (int i = 0; i < N; ++i) {
       if ((implicit_mask_ & (std::uint32_t{1} << i)) != 0)
         a_corr(i) = implicit_correction(i, out.s(i), in.dt);
+      else if constexpr (kKept)
+        a_corr(i) = -ismc_w_kept<S>(out.s(i), p.f_b(i), p.alpha(i), p.beta(i), p.gamma(i), inv_eps_(i), x_exp_(i));
       else
         a_corr(i) = -ismc_w<S>(out.s(i), p.f_b(i), p.alpha(i), p.beta(i), p.gamma(i), p.eps(i));
-      if (abs(out.s(i)) >= p.eps(i)) out.flags.outside_layer |= (std::uint32_t{1} << i);
+      if (!detail::gt_nonneg(p.eps(i), S(abs(out.s(i))))) out.flags.outside_layer |= (std::uint32_t{1} << i);
     }
     this->model_based_torque(in, a_r, a_corr, out);
     return this->finish(out);
@@ -239,11 +273,21 @@ template <typename S, int N> class Ismc : public detail::ControllerBase<S, N, Is
     if (st == Status::ok) {
       cached_dt_ = S(0);
       implicit_mask_ = mask_of(p);
+      keep_constants(p);
     }
     return st;
   }
 
  private:
+  /// The board (float) evaluates the explicit w(s) by ismc_w_kept with 1/eps and beta/cut kept here.
+  static constexpr bool kKept = sizeof(S) <= 4;
+  void keep_constants(const Params& p) noexcept {
+    for (int i = 0; i < N; ++i) {
+      inv_eps_(i) = S(1) / p.eps(i);
+      x_exp_(i) = p.beta(i) / detail::ismc_exp_cut<S>();
+    }
+  }
+
   /// Bit i set: joint i runs the implicit discretisation (an integer test per joint and sample, not a float one).
   static std::uint32_t mask_of(const Params& p) noexcept {
     std::uint32_t m = 0;
@@ -286,6 +330,7 @@ template <typename S, int N> class Ismc : public detail::ControllerBase<S, N, Is
   VecN<S, N> prev_a_ = VecN<S, N>::Zero(), prev_x_ = VecN<S, N>::Zero(), prev_slope_ = VecN<S, N>::Zero();
   std::uint32_t guess_valid_ = 0, positive_ = 0;
   std::uint32_t implicit_mask_ = 0;
+  VecN<S, N> inv_eps_ = VecN<S, N>::Ones(), x_exp_ = VecN<S, N>::Zero();
 };
 
 }  // namespace ismc

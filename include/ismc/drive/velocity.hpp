@@ -128,6 +128,19 @@ template <typename S, int N> class VelocityEstimator {
     return qd_;
   }
 
+  /// Difference mode with the raw difference given: v_k computed by the caller (the board's sensing takes it
+  /// from the ADC counts, pipeline/sample_pipeline.hpp), then the optional low-pass as update(). The first
+  /// sample after reset() has speed 0. Precondition: mode() == difference.
+  const Vec& update_difference(const Vec& q, const Vec& v) noexcept {
+    if (primed_)
+      qd_ = filtered_ ? Vec(a_ * qd_ + (S(1) - a_) * v) : v;
+    else
+      qd_.setZero();
+    prev_ = q;
+    primed_ = true;
+    return qd_;
+  }
+
   const Vec& speed() const noexcept { return qd_; }
   /// The filter coefficient a (0 without a filter).
   S coefficient() const noexcept { return a_; }

@@ -91,7 +91,7 @@ template <typename S, int N> class Sensing {
   using Calibration = drive::AdcCalibration<S, N>;
 
   Sensing() noexcept = default;
-  explicit Sensing(const Calibration& cal) noexcept : cal_(cal) {}
+  explicit Sensing(const Calibration& cal) noexcept : cal_(cal) { update_count_speed(); }
 
   /// Parameters of the levant and alpha_beta speed modes (drive/speed_estimators.hpp).
   using EstimatorParams = drive::SpeedEstimatorParams<S, N>;
@@ -100,7 +100,9 @@ template <typename S, int N> class Sensing {
   /// and alpha_beta modes, the estimator's parameters. Returns false (and changes nothing) for a period or
   /// cutoff that is not finite or out of range or parameters the mode refuses. Resets the estimator.
   bool configure(S period_s, SpeedMode mode, S cutoff_hz, const EstimatorParams& params = EstimatorParams{}) noexcept {
-    return vel_.configure(period_s, cutoff_hz, mode, params);
+    if (!vel_.configure(period_s, cutoff_hz, mode, params)) return false;
+    update_count_speed();
+    return true;
   }
 
   /// Angles-in path: round each given angle to the count grid of a converter of `bits` (1..24) through the
@@ -120,9 +122,25 @@ template <typename S, int N> class Sensing {
   /// calibrated window (q is then written only below that joint, qd not at all and the estimator keeps its
   /// state), or -1. In the angles-only modes qd is written; in measured mode qd holds the measured speed on entry
   /// and the (filtered) estimate on return.
+  ///
+  /// In float (the board) the difference mode takes the difference of the counts, an exact integer, times
+  /// gain / T (one rounding, kept per joint), instead of the difference of two rounded angles: q_k - q_{k-1}
+  /// in float loses up to an ulp of q (1e-7 rad), which 1/T = 1000 makes 1e-4 rad/s, and the ISMC correction's
+  /// slope f_b / eps (eq. (3.4)) a torque of 0.05 % of the stall torque. Double keeps (q_k - q_{k-1}) / T.
   int from_counts(const std::uint16_t* counts, Vec& q, Vec& qd) noexcept {
     const int bad = cal_.to_angles(counts, q);
-    if (bad < 0) qd = vel_.update(q, qd);
+    if (bad >= 0) return bad;
+    if constexpr (kCountDifference) {
+      if (vel_.mode() == SpeedMode::difference) {
+        Vec v;
+        for (int i = 0; i < N; ++i)
+          v(i) = S(static_cast<int>(counts[i]) - static_cast<int>(prev_counts_[i])) * count_speed_(i);
+        for (int i = 0; i < N; ++i) prev_counts_[i] = counts[i];
+        qd = vel_.update_difference(q, v);
+        return bad;
+      }
+    }
+    qd = vel_.update(q, qd);
     return bad;
   }
 
@@ -154,9 +172,15 @@ template <typename S, int N> class Sensing {
   }
 
   const Calibration& calibration() const noexcept { return cal_; }
-  void set_calibration(const Calibration& cal) noexcept { cal_ = cal; }
+  void set_calibration(const Calibration& cal) noexcept {
+    cal_ = cal;
+    update_count_speed();
+  }
   /// Replaces joint i's calibration (0 <= i < N; the caller checks it first, JointCalibration::check()).
-  void set_joint_calibration(int i, const drive::JointCalibration<S>& c) noexcept { cal_.joint[i] = c; }
+  void set_joint_calibration(int i, const drive::JointCalibration<S>& c) noexcept {
+    cal_.joint[i] = c;
+    update_count_speed();
+  }
 
   const drive::VelocityEstimator<S, N>& velocity() const noexcept { return vel_; }
   S period() const noexcept { return vel_.period(); }
@@ -167,8 +191,16 @@ template <typename S, int N> class Sensing {
   const Vec& speed() const noexcept { return vel_.speed(); }
 
  private:
+  /// The board's difference of counts (from_counts); double keeps the difference of angles.
+  static constexpr bool kCountDifference = sizeof(S) <= 4;
+  void update_count_speed() noexcept {
+    for (int i = 0; i < N; ++i) count_speed_(i) = cal_.joint[i].gain_rad_per_count / vel_.period();
+  }
+
   Calibration cal_{};
   drive::VelocityEstimator<S, N> vel_;
+  Vec count_speed_ = Vec::Zero();  ///< gain / T per joint (rad/s per count)
+  std::uint16_t prev_counts_[N] = {};
   S full_scale_ = S(0);
   bool delay_ = false;
   Vec del_q_ = Vec::Zero(), del_qd_ = Vec::Zero();
