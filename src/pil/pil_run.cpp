@@ -85,16 +85,16 @@ link::SetSensing sensing_message(const Scenario& sc) {
 }
 
 /// What the firmware makes of a SetSensing message (Firmware::on_set_sensing): the mode and the parameters.
-drive::SpeedEstimatorParams<float, N> estimator_params(const link::SetSensing& m) {
-  drive::SpeedEstimatorParams<float, N> p;
+template <typename S = float> drive::SpeedEstimatorParams<S, N> estimator_params(const link::SetSensing& m) {
+  drive::SpeedEstimatorParams<S, N> p;
   p.levant_order = m.levant_order;
   p.levant_discretization = static_cast<drive::LevantDiscretization>(m.levant_discretization);
-  for (int j = 0; j < 3; ++j) p.levant_lambda[j] = m.lambda[j];
+  for (int j = 0; j < 3; ++j) p.levant_lambda[j] = S(m.lambda[j]);
   if (m.mode != static_cast<std::uint8_t>(drive::SpeedMode::difference))
     for (int i = 0; i < N; ++i) {
-      p.levant_L(i) = m.levant_L[i];
-      p.alpha(i) = m.alpha[i];
-      p.beta(i) = m.beta[i];
+      p.levant_L(i) = S(m.levant_L[i]);
+      p.alpha(i) = S(m.alpha[i]);
+      p.beta(i) = S(m.beta[i]);
     }
   return p;
 }
@@ -180,6 +180,64 @@ std::unique_ptr<SampleTarget> make_twin(const Scenario& sc, const drive::AdcCali
   });
 }
 
+/// The double-precision host controller on the target's inputs: the same sample pipeline (counts to angles,
+/// speed estimate, the scenario's law with its parameters as resolved in double, eq. (4.1) duty, the safety
+/// rules) as SamplePipeline<controller<double, 6>>, on the firmware's calibration (its float numbers, exact
+/// in double) and the iust6r model in double, fed the counts each sample the target got and the reference in
+/// double. Its torque is what the board's float and fixed-point arithmetic is compared with
+/// (PilResult::torque_vs_double).
+class DoubleReference {
+ public:
+  virtual ~DoubleReference() = default;
+  /// One sample; false once the double pipeline has stopped (a fault) or did not run the law.
+  virtual bool step(const std::uint16_t* counts, const JointSample<double, N>& ref, VecN<double, N>& tau) = 0;
+};
+
+template <JointController C> class DoubleReferenceOf final : public DoubleReference {
+ public:
+  DoubleReferenceOf(const typename C::Params& params, const drive::AdcCalibration<double, N>& cal, double period,
+                    double cutoff_hz, const link::SetSensing& sensing)
+      : model_(iust6r::params<double>()), pipe_(model_, params, cal) {
+    pipe_.controller().set_torque_split(false);
+    if (!pipe_.configure(period, static_cast<pipeline::SpeedMode>(sensing.mode), cutoff_hz,
+                         estimator_params<double>(sensing)))
+      throw std::logic_error("processor-in-the-loop double reference: the sensing configuration was refused");
+    safety_.rearm();
+    safety_.start(0, 1);
+  }
+  bool step(const std::uint16_t* counts, const JointSample<double, N>& r, VecN<double, N>& tau) override {
+    if (!safety_.outputs_enabled()) return false;
+    pipeline::Reference<double, N> ref;
+    ref.q = r.q;
+    ref.qd = r.qd;
+    ref.qdd = r.qdd;
+    const pipeline::Outcome o = pipe_.step(counts, ref, safety_);
+    tau = pipe_.output().tau;
+    return o.ran && o.status == Status::ok;
+  }
+
+ private:
+  Model<double, N> model_;
+  pipeline::SamplePipeline<C> pipe_;
+  link::SafetyMonitor safety_;
+};
+
+std::unique_ptr<DoubleReference> make_double_reference(const Scenario& sc, const drive::AdcCalibration<float, N>& calf) {
+  drive::AdcCalibration<double, N> cal;
+  for (int i = 0; i < N; ++i) {
+    cal.joint[i].offset_rad = calf.joint[i].offset_rad;
+    cal.joint[i].gain_rad_per_count = calf.joint[i].gain_rad_per_count;
+    cal.joint[i].count_min = calf.joint[i].count_min;
+    cal.joint[i].count_max = calf.joint[i].count_max;
+  }
+  return visit_law(sc.controller, [&](auto law) -> std::unique_ptr<DoubleReference> {
+    using C = typename decltype(law)::template controller<double, N>;
+    using P = typename decltype(law)::template params<double, N>;
+    return std::make_unique<DoubleReferenceOf<C>>(resolved_params<P>(sc), cal, sc.period_s, sc.sensors.lowpass_hz,
+                                                  sensing_message(sc));
+  });
+}
+
 /// The firmware's name of a fault code (link/safety.hpp holds the one list).
 const char* fault_name(std::uint8_t f) { return link::to_string(static_cast<link::Fault>(f)); }
 
@@ -259,8 +317,8 @@ namespace {
 class PilStage final : public SampleStage<N> {
  public:
   PilStage(const Model<double, N>& plant, SampleTarget& target, const drive::AdcCalibration<float, N>& cal, int adc_bits,
-           PilResult& res)
-      : plant_(plant), target_(target), motor_(drive::MotorLine<double, N>::from_model(plant)),
+           PilResult& res, DoubleReference* reference = nullptr)
+      : plant_(plant), target_(target), reference_(reference), motor_(drive::MotorLine<double, N>::from_model(plant)),
         full_scale_(static_cast<std::uint16_t>((1u << adc_bits) - 1u)), res_(res) {
     for (int i = 0; i < N; ++i) {
       cal_.joint[i].offset_rad = cal.joint[i].offset_rad;
@@ -297,6 +355,7 @@ class PilStage final : public SampleStage<N> {
       st.quantity = fault_name(d.fault);
       return st;
     }
+    compare_with_double(m, ref, d);
     VecN<double, N> duty;
     for (int i = 0; i < N; ++i) {
       out.u_cmd(i) = d.tau[i];
@@ -331,6 +390,24 @@ class PilStage final : public SampleStage<N> {
   }
 
  private:
+  /// The target's torque against the double-precision pipeline's on the same counts (both ran the law).
+  void compare_with_double(const link::PilSample& m, const JointSample<double, N>& ref, const link::PilDuties& d) {
+    if (reference_ == nullptr) return;
+    VecN<double, N> tau;
+    const bool ran = reference_->step(m.counts, ref, tau);
+    if (!ran || d.status != static_cast<std::uint8_t>(Status::ok)) return;
+    PilTorqueVsDouble& t = res_.torque_vs_double;
+    t.present = true;
+    ++t.samples;
+    for (int i = 0; i < N; ++i) {
+      const double e = std::abs(static_cast<double>(d.tau[i]) - tau(i));
+      const double us = plant_.link(i).stall_torque;
+      const auto k = static_cast<std::size_t>(i);
+      t.max_abs_nm[k] = std::max(t.max_abs_nm[k], e);
+      if (us > 0.0) t.max_fraction_of_stall[k] = std::max(t.max_fraction_of_stall[k], e / us);
+    }
+  }
+
   void account(const link::PilDuties& d) noexcept {
     PilFirmwareReport& f = res_.firmware;
     const std::uint32_t c = d.cost();
@@ -347,6 +424,7 @@ class PilStage final : public SampleStage<N> {
 
   const Model<double, N>& plant_;
   SampleTarget& target_;
+  DoubleReference* reference_;
   drive::MotorLine<double, N> motor_;
   drive::AdcCalibration<double, N> cal_;
   std::uint16_t full_scale_;
@@ -387,7 +465,8 @@ PilResult run_pil(const Scenario& sc, const PilOptions& o, Trace* trace) {
     target = std::make_unique<LinkTarget>(*lnk);
   }
 
-  PilStage stage(plant_model, *target, cal, sc.sensors.adc_bits, res);
+  const std::unique_ptr<DoubleReference> double_reference = make_double_reference(sc, cal);
+  PilStage stage(plant_model, *target, cal, sc.sensors.adc_bits, res, double_reference.get());
   std::optional<TraceRecorder<N>> recorder;
   if (trace != nullptr) {
     trace->reset(N, static_cast<std::size_t>(sc.expected_samples()));
@@ -421,6 +500,23 @@ nlohmann::json pil_summary_json(const Scenario& sc, const PilResult& r) {
                   {"velocity_cutoff_hz", r.velocity_cutoff_hz},
                   {"measured_by", r.target == "twin" ? "the host twin of the firmware" : "the firmware"}};
   j["max_abs_correction_note"] = "not computed by the firmware (its torque split is off): 0";
+  const PilTorqueVsDouble& tv = r.torque_vs_double;
+  nlohmann::json tvd = nullptr;
+  if (tv.present) {
+    double abs_max = 0.0, frac_max = 0.0;
+    for (int i = 0; i < N; ++i) {
+      abs_max = std::max(abs_max, tv.max_abs_nm[static_cast<std::size_t>(i)]);
+      frac_max = std::max(frac_max, tv.max_fraction_of_stall[static_cast<std::size_t>(i)]);
+    }
+    tvd = {{"max_abs_nm", abs_max},
+           {"max_abs_nm_per_joint", tv.max_abs_nm},
+           {"max_fraction_of_stall", frac_max},
+           {"max_fraction_of_stall_per_joint", tv.max_fraction_of_stall},
+           {"samples", tv.samples},
+           {"note", "the target's torque against the same law and sensing pipeline in double on the same counts; "
+                    "fraction of each motor's stall torque u_s (Table 4)"}};
+  }
+  j["torque_vs_double"] = tvd;
   if (!r.firmware.present) {
     j["firmware"] = nullptr;
     return j;
@@ -456,6 +552,7 @@ nlohmann::json pil_summary_json(const Scenario& sc, const PilResult& r) {
   fw["breakdown"] = {{"sensor", {{"mean", f.sensor_mean}, {"max", f.sensor_max}}},
                      {"control", {{"mean", f.control_mean}, {"max", f.control_max}}},
                      {"output", {{"mean", f.output_mean}, {"max", f.output_max}}}};
+  fw["torque_vs_double"] = tvd;
   j["firmware"] = fw;
   return j;
 }

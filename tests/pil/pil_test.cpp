@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -119,6 +120,26 @@ TEST_F(Pil, TrackingOnTheCortexM3MatchesTheHostTwinAtEverySample) {
   const long max = f.at("instructions_per_step").at("max").get<long>();
   EXPECT_GT(mean, 1000.0);
   EXPECT_GE(static_cast<double>(max), mean);
+}
+
+// The board's torque against the double-precision host controller (the same law and sensing pipeline in double
+// on the same counts, pil_run.cpp): within 0.1 % of each motor's stall torque u_s (Table 4) at every sample of the
+// tracking and the point-to-point scenarios of Section 6.2 (1.5 s each: the start, where the ISMC correction is
+// largest, and the converged motion), and the ISMC step within its 15,000 instructions.
+TEST_F(Pil, TorqueOnTheCortexM3IsWithinATenthOfAPercentOfStallOfTheDoubleController) {
+  for (const char* file : {"iust6r_track.yaml", "iust6r_ptp.yaml"}) {
+    const Scenario sc = load_scenario(std::string(ISMC_SOURCE_DIR) + "/examples/" + file, {"sim.duration=1.5"});
+    const PilResult r = run_pil(sc, qemu_options());
+    ASSERT_EQ(r.result.status, "ok") << file << " " << r.fault;
+    const nlohmann::json s = pil_summary_json(sc, r);
+    const nlohmann::json& t = s.at("firmware").at("torque_vs_double");
+    EXPECT_EQ(t.at("samples").get<long>(), 1501) << file;
+    const double fraction = t.at("max_fraction_of_stall").get<double>();
+    std::printf("%s: torque vs double %.3g of stall (max %.3g N m)\n", file, fraction, t.at("max_abs_nm").get<double>());
+    EXPECT_LE(fraction, 1e-3) << file;
+    EXPECT_GT(fraction, 0.0) << file;  // float and double do differ: the comparison ran
+    EXPECT_LE(s.at("firmware").at("instructions_per_step").at("max").get<long>(), 15000) << file;
+  }
 }
 
 // The speed estimator travels over the link (set_sensing): the firmware in QEMU and the host twin run the

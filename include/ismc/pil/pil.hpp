@@ -12,6 +12,7 @@
 /// The result has the columns and metrics of `ismc simulate` (io/trajectory_csv.hpp) plus the firmware's
 /// counters and its cost per step.
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -126,10 +127,21 @@ struct PilFirmwareReport {
   std::uint32_t cost_max = 0, sensor_max = 0, control_max = 0, output_max = 0;
 };
 
+/// The target's torque command against the double-precision host controller on the same counts
+/// (the scenario's law and sensing pipeline in double): per joint, the largest |tau_target - tau_double| over the
+/// samples both ran, in N m and as a fraction of the joint motor's stall torque u_s (Table 4).
+struct PilTorqueVsDouble {
+  bool present = false;
+  std::array<double, 6> max_abs_nm{};
+  std::array<double, 6> max_fraction_of_stall{};
+  long samples = 0;
+};
+
 struct PilResult {
   ScenarioResult result;            ///< status "ok", a simulator status, or "firmware_fault" / "link_error"
   std::string fault;                ///< the firmware's fault name when it stopped the run
   PilFirmwareReport firmware;
+  PilTorqueVsDouble torque_vs_double;  ///< filled for every target (the twin too)
   std::string target;               ///< "qemu", "serial" or "twin"
   double velocity_cutoff_hz = 0.0;  ///< the speed filter the firmware ran with
   int adc_bits = 12;
