@@ -5,6 +5,10 @@
 // add up like a random walk give about sqrt(300) eps ~ 1e-6 of that scale; 4e-6 is allowed. The laws with
 // memory (super-twisting's integral, adaptive SMC's gain) carry their state from sample to sample, each state
 // update one more rounding of that size.
+// The float controllers' Newton-Euler pass is the fixed-point one of dynamics/rnea_fixed.hpp (inside its
+// envelope, which every trial here is): its rounding is absolute, not relative (Q15 moments, Q16 accelerations:
+// a few 1e-4 N m at most on this arm, its own test states 2e-3 N m + 1e-6 |tau|), so the allowance is 4e-6 of
+// the scale plus kFixedPointNm.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -102,7 +106,8 @@ TYPED_TEST(FloatController, MatchesDoubleWithinFloatRounding) {
                                (of.tau_corr.cast<double>() - od.tau_corr).cwiseAbs().maxCoeff(),
                                (of.tau_eq.cast<double>() - od.tau_eq).cwiseAbs().maxCoeff()}) / scale;
     worst = std::max(worst, d);
-    EXPECT_LT(d, 4e-6) << "trial " << trial;
+    constexpr double kFixedPointNm = 5e-4;
+    EXPECT_LT(d, 4e-6 + kFixedPointNm / scale) << "trial " << trial << ", absolute " << d * scale << " N m";
     EXPECT_LT((of.s.cast<double>() - od.s).cwiseAbs().maxCoeff(), 1e-5 * (1.0 + od.s.cwiseAbs().maxCoeff()));
   }
   char buf[32];
