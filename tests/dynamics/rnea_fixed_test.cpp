@@ -75,7 +75,7 @@ TEST(RneaFixed, TwoLinkAndRandomRobotsWithinTheStatedBound) {
     if (!RneaFixed<6>(mf).ok()) {  // refused (their forces over the envelope exceed Q15): the float pass runs
       VecN<float, 6> tau = VecN<float, 6>::Constant(7.0f);
       EXPECT_FALSE(RneaFixed<6>(mf).compute(VecN<float, 6>::Zero(), VecN<float, 6>::Zero(), VecN<float, 6>::Zero(), tau));
-      EXPECT_EQ(tau, VecN<float, 6>::Constant(7.0f));
+      EXPECT_TRUE((tau == VecN<float, 6>::Constant(7.0f)));
       continue;
     }
     ++fitted;

@@ -87,7 +87,8 @@ TEST(SamplePipeline, RunningStepIsTheChainEvaluatedPieceByPiece) {
   ControlInput<float, 6> in;
   for (int i = 0; i < 6; ++i) {
     in.q(i) = f.cal.joint[i].angle(c1[i]);
-    in.qd(i) = (f.cal.joint[i].angle(c1[i]) - f.cal.joint[i].angle(c0[i])) * (1.0f / 1e-3f);
+    // The board's difference: of the counts, times gain / T (pipeline::Sensing::from_counts in float).
+    in.qd(i) = static_cast<float>(static_cast<int>(c1[i]) - static_cast<int>(c0[i])) * (f.cal.joint[i].gain_rad_per_count / 1e-3f);
   }
   in.q_des = ref.q;
   in.qd_des = ref.qd;

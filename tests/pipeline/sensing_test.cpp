@@ -123,7 +123,8 @@ TEST(Sensing, CountsPathReportsTheFirstBadJointAndKeepsTheEstimator) {
   EXPECT_EQ(q(0), cal.joint[0].angle(2049));
   EXPECT_EQ(s.from_counts(b, q, qd), -1);
   for (int i = 0; i < 3; ++i)
-    EXPECT_EQ(qd(i), (cal.joint[i].angle(b[i]) - cal.joint[i].angle(a[i])) * (1.0f / 1e-3f)) << i;
+    // float: the difference of the counts times gain / T (from_counts).
+    EXPECT_EQ(qd(i), static_cast<float>(static_cast<int>(b[i]) - static_cast<int>(a[i])) * (cal.joint[i].gain_rad_per_count / 1e-3f)) << i;
   // Reset: the next sample has no predecessor again.
   s.reset();
   EXPECT_EQ(s.from_counts(a, q, qd), -1);
