@@ -5,10 +5,10 @@
 // add up like a random walk give about sqrt(300) eps ~ 1e-6 of that scale; 4e-6 is allowed. The laws with
 // memory (super-twisting's integral, adaptive SMC's gain) carry their state from sample to sample, each state
 // update one more rounding of that size.
-// The float controllers' Newton-Euler pass is the fixed-point one of dynamics/rnea_fixed.hpp (inside its
-// envelope, which every trial here is): its rounding is absolute, not relative (Q15 moments, Q16 accelerations:
-// a few 1e-4 N m at most on this arm, its own test states 2e-3 N m + 1e-6 |tau|), so the allowance is 4e-6 of
-// the scale plus kFixedPointNm.
+// That is the float Newton-Euler pass (set_fixed_point(false)). The board's pass is the fixed-point one of
+// dynamics/rnea_fixed.hpp (inside its envelope, which every trial here is), whose rounding is absolute, not
+// relative (Q15 moments, Q16 accelerations): a second controller with it on is held to the pass's stated bound,
+// 2e-3 N m + 1e-6 |tau|, on top of the float allowance.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -58,13 +58,14 @@ TYPED_TEST(FloatController, MatchesDoubleWithinFloatRounding) {
     pf.gamma.setConstant(0.01f);
   }
   const typename D::Params pd = to_double<typename F::Params, typename D::Params>(pf);
-  F cf(mf, pf);
+  F cf(mf, pf), cx(mf, pf);
+  cf.set_fixed_point(false);
   // The double controller gets a model built from the float numbers, so that only arithmetic differs.
   const Model<double, 6> mfd = mf.template cast<double>();
   D cd(mfd, pd);
   std::mt19937 rng(6);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
-  double worst = 0.0;
+  double worst = 0.0, worst_fixed = 0.0;
   for (int trial = 0; trial < 200; ++trial) {
     const float err = trial < 100 ? 0.02f : 1.0f;
     ControlInput<float, 6> in;
@@ -84,7 +85,9 @@ TYPED_TEST(FloatController, MatchesDoubleWithinFloatRounding) {
     ind.dt = static_cast<double>(in.dt);
     ControlOutput<float, 6> of;
     ControlOutput<double, 6> od;
+    ControlOutput<float, 6> ox;
     ASSERT_EQ(cf.update(in, of), Status::ok);
+    ASSERT_EQ(cx.update(in, ox), Status::ok);
     ASSERT_EQ(cd.update(ind, od), Status::ok);
     // sgn(s) is discontinuous: skip samples where float and double could disagree on the sign of s (for
     // adaptive SMC also on the sign of |s| - eps). A law with memory would carry such a sample's difference
@@ -96,6 +99,7 @@ TYPED_TEST(FloatController, MatchesDoubleWithinFloatRounding) {
         near = near || ((od.s.cwiseAbs() - pd.eps).cwiseAbs().array() < 1e-4).any();
       if (near) {
         cf.reset();
+        cx.reset();
         cd.reset();
         continue;
       }
@@ -106,13 +110,17 @@ TYPED_TEST(FloatController, MatchesDoubleWithinFloatRounding) {
                                (of.tau_corr.cast<double>() - od.tau_corr).cwiseAbs().maxCoeff(),
                                (of.tau_eq.cast<double>() - od.tau_eq).cwiseAbs().maxCoeff()}) / scale;
     worst = std::max(worst, d);
-    constexpr double kFixedPointNm = 5e-4;
-    EXPECT_LT(d, 4e-6 + kFixedPointNm / scale) << "trial " << trial << ", absolute " << d * scale << " N m";
+    EXPECT_LT(d, 4e-6) << "trial " << trial;
+    const double dx = (ox.tau.cast<double>() - od.tau).cwiseAbs().maxCoeff();
+    EXPECT_LT(dx, 2e-3 + 1e-6 * od.tau.cwiseAbs().maxCoeff() + 4e-6 * scale) << "trial " << trial << ", fixed point";
+    worst_fixed = std::max(worst_fixed, dx);
     EXPECT_LT((of.s.cast<double>() - od.s).cwiseAbs().maxCoeff(), 1e-5 * (1.0 + od.s.cwiseAbs().maxCoeff()));
   }
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.3g", worst);
   this->RecordProperty("worst_relative_difference", buf);
+  std::snprintf(buf, sizeof buf, "%.3g", worst_fixed);
+  this->RecordProperty("worst_fixed_point_difference_Nm", buf);
 }
 
 TYPED_TEST(FloatController, NonFiniteInputIsRefusedInFloat) {

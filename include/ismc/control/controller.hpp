@@ -165,6 +165,9 @@ template <typename S, int N, typename P> class ControllerBase {
   ControllerBase(Model<S, N>&&, const P&) = delete;
 
   const Model<S, N>& nominal() const noexcept { return model_; }
+  /// In float: whether the Newton-Euler pass may be the fixed-point one (dynamics/rnea_fixed.hpp; on by
+  /// default, as on the board). Off, every sample runs the float pass (tests compare the two arithmetics).
+  void set_fixed_point(bool on) noexcept { fixed_on_ = on; }
   const P& params() const noexcept { return params_; }
   /// Status of the parameters in use (ok unless the constructor got invalid ones).
   Status params_status() const noexcept { return params_status_; }
@@ -227,7 +230,8 @@ template <typename S, int N, typename P> class ControllerBase {
   void model_based_torque(const ControlInput<S, N>& in, const VecN<S, N>& a_eq, const VecN<S, N>& a_corr,
                           ControlOutput<S, N>& out) noexcept {
     bool done = false;
-    if constexpr (kFixedPass) done = fixed_.compute(in.q, in.qd, a_eq, out.tau, &a_corr);
+    if constexpr (kFixedPass)
+      if (fixed_on_) done = fixed_.compute(in.q, in.qd, a_eq, out.tau, &a_corr);
     if (!done) out.tau = rnea(model_, data_, in.q, in.qd, VecN<S, N>(a_eq + a_corr));
     if (torque_split_) {
       if constexpr (kFixedPass) detail::update_joint_rotations(model_, data_, in.q);  // the fixed pass leaves data_ alone
@@ -242,7 +246,7 @@ template <typename S, int N, typename P> class ControllerBase {
   /// tau = rnea(q, qd, qdd) of the nominal model: the fixed-point pass in float where it applies (above).
   void inverse_dynamics(const VecN<S, N>& q, const VecN<S, N>& qd, const VecN<S, N>& qdd, VecN<S, N>& tau) noexcept {
     if constexpr (kFixedPass)
-      if (fixed_.compute(q, qd, qdd, tau)) return;
+      if (fixed_on_ && fixed_.compute(q, qd, qdd, tau)) return;
     tau = rnea(model_, data_, q, qd, qdd);
   }
   Status reject(ControlOutput<S, N>& out, Status st) noexcept {
@@ -265,6 +269,7 @@ template <typename S, int N, typename P> class ControllerBase {
   P params_;
   Status params_status_ = Status::ok;
   bool torque_split_ = true;
+  bool fixed_on_ = true;
   std::uint32_t samples_ = 0;
   Status last_status_ = Status::ok;
 };
