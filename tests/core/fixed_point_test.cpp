@@ -24,7 +24,9 @@ TEST(FixedPoint, FromFloatRoundsAndRefusesWhatIsOutside) {
       fixed::i32 v = 12345;
       const bool in = std::fabs(exact) < 1073741824.0;  // limit 2^30
       ASSERT_EQ(fixed::from_float(x, q, fixed::u32{1} << 30, v), in) << x << " q " << q;
-      if (in) ASSERT_EQ(v, static_cast<fixed::i32>(exact)) << x << " q " << q;
+      if (in) {
+        ASSERT_EQ(v, static_cast<fixed::i32>(exact)) << x << " q " << q;
+      }
     }
   }
   fixed::i32 v = 7;
