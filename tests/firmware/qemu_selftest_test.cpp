@@ -177,7 +177,10 @@ TEST_F(QemuSelftest, TargetAdcAndSpeedMatchTheHost) {
     const auto pi = static_cast<std::uint16_t>(cp[static_cast<std::size_t>(i)]);
     // Soft-float rounds like the host's IEEE-754 arithmetic: the same angle to the bit.
     EXPECT_EQ(q(i), cal.joint[i].angle(ci)) << i;
-    const double v = (static_cast<double>(cal.joint[i].angle(ci)) - cal.joint[i].angle(pi)) / 1e-3;
+    // The board's difference speed is the count difference times gain / T (pipeline::Sensing::from_counts):
+    // against that speed in double, exact for the counts.
+    const double v = (static_cast<double>(ci) - static_cast<double>(pi)) *
+                     static_cast<double>(cal.joint[i].gain_rad_per_count) / 1e-3;
     EXPECT_NEAR(qd(i), v, 1e-5 * (1.0 + std::abs(v))) << i;
   }
 }
