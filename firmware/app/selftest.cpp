@@ -9,7 +9,6 @@
 #include "board/common/runtime.hpp"
 #include "hal/hal.hpp"
 #include "ismc/core/fast_math.hpp"
-#include "ismc/dynamics/bias.hpp"
 #include "ismc/dynamics/rnea.hpp"
 #include "ismc/dynamics/rnea_fixed.hpp"
 
@@ -143,23 +142,19 @@ bool report_breakdown(const App& a, Text& t, const StepRun& r) noexcept {
   const ControlOutput<float, 6>& out = a.output();
   const Model<float, 6>& model = a.model();
   const Controller::Params& p = a.controller_if<Controller>()->params();
+  // The pass the controllers run on the board: the fixed-point one (dynamics/rnea_fixed.hpp), which falls
+  // back to the float pass outside its envelope; g_data.tau gets its torque. PD + g runs it at qd = qdd = 0.
+  const RneaFixed<6> fixed_pass(model);
+  constexpr bool kGravityOnly = kControllerType == ControllerType::pd;
+  const VecN<float, 6> zero = VecN<float, 6>::Zero();
   std::uint32_t t0 = hal::cost_now();
   detail::update_joint_rotations(model, g_data, in.q);
   std::uint32_t t1 = hal::cost_now();
-  const VecN<float, 6> acc = law_acc(p, in, out.s);
+  const VecN<float, 6> acc = kGravityOnly ? zero : law_acc(p, in, out.s);
+  const VecN<float, 6>& qd = kGravityOnly ? zero : in.qd;
   std::uint32_t t2 = hal::cost_now();
-  // The pass the controllers run on the board: the fixed-point one (dynamics/rnea_fixed.hpp), which falls
-  // back to the float pass outside its envelope; g_data.tau gets its torque.
-  const RneaFixed<6> fixed_pass(model);
-  std::uint32_t t2b = hal::cost_now();
-  const VecN<float, 6> zero = VecN<float, 6>::Zero();
-  if constexpr (kControllerType == ControllerType::pd) {
-    if (!fixed_pass.compute(in.q, zero, zero, g_data.tau)) gravity(model, g_data, in.q);
-  } else {
-    if (!fixed_pass.compute(in.q, in.qd, acc, g_data.tau)) rnea(model, g_data, in.q, in.qd, acc);
-  }
+  if (!fixed_pass.compute(in.q, qd, acc, g_data.tau)) rnea(model, g_data, in.q, qd, acc);
   std::uint32_t t3 = hal::cost_now();
-  t2 = t2b;
   const VecN<float, 6> w = law_w(p, out.s);
   std::uint32_t t4 = hal::cost_now();
   const std::uint32_t rot = App::scale(t1 - t0), dyn = App::scale(t3 - t2), law_w = kIsmc ? App::scale(t4 - t3) : 0u;

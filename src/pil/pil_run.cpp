@@ -222,7 +222,8 @@ template <JointController C> class DoubleReferenceOf final : public DoubleRefere
   link::SafetyMonitor safety_;
 };
 
-std::unique_ptr<DoubleReference> make_double_reference(const Scenario& sc, const drive::AdcCalibration<float, N>& calf) {
+/// The firmware's calibration in double (its float numbers, exact in double).
+drive::AdcCalibration<double, N> in_double(const drive::AdcCalibration<float, N>& calf) {
   drive::AdcCalibration<double, N> cal;
   for (int i = 0; i < N; ++i) {
     cal.joint[i].offset_rad = calf.joint[i].offset_rad;
@@ -230,6 +231,11 @@ std::unique_ptr<DoubleReference> make_double_reference(const Scenario& sc, const
     cal.joint[i].count_min = calf.joint[i].count_min;
     cal.joint[i].count_max = calf.joint[i].count_max;
   }
+  return cal;
+}
+
+std::unique_ptr<DoubleReference> make_double_reference(const Scenario& sc, const drive::AdcCalibration<float, N>& calf) {
+  const drive::AdcCalibration<double, N> cal = in_double(calf);
   return visit_law(sc.controller, [&](auto law) -> std::unique_ptr<DoubleReference> {
     using C = typename decltype(law)::template controller<double, N>;
     using P = typename decltype(law)::template params<double, N>;
@@ -319,12 +325,7 @@ class PilStage final : public SampleStage<N> {
   PilStage(const Model<double, N>& plant, SampleTarget& target, const drive::AdcCalibration<float, N>& cal, int adc_bits,
            PilResult& res, DoubleReference* reference = nullptr)
       : plant_(plant), target_(target), reference_(reference), motor_(drive::MotorLine<double, N>::from_model(plant)),
-        full_scale_(static_cast<std::uint16_t>((1u << adc_bits) - 1u)), res_(res) {
-    for (int i = 0; i < N; ++i) {
-      cal_.joint[i].offset_rad = cal.joint[i].offset_rad;
-      cal_.joint[i].gain_rad_per_count = cal.joint[i].gain_rad_per_count;
-    }
-  }
+        cal_(in_double(cal)), full_scale_(static_cast<std::uint16_t>((1u << adc_bits) - 1u)), res_(res) {}
 
   void reset() noexcept override {}
 

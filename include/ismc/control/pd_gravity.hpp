@@ -48,10 +48,8 @@ template <typename S, int N> class PdGravity : public detail::ControllerBase<S, 
   Status update(const ControlInput<S, N>& in, ControlOutput<S, N>& out) noexcept {
     if (const Status st = this->accept(in, out); st != Status::ok) return st;
     const Params& p = this->params_;
-    if constexpr (Base::kFixedPass)  // the board: g^(q) = rnea(q, 0, 0) in fixed point where it applies
-      this->inverse_dynamics(in.q, VecN<S, N>::Zero(), VecN<S, N>::Zero(), out.tau_eq);
-    else
-      out.tau_eq = gravity(this->model_, this->data_, in.q);
+    // g^(q) = rnea(q, 0, 0): in float (the board) the fixed-point pass where it applies.
+    this->inverse_dynamics(in.q, VecN<S, N>::Zero(), VecN<S, N>::Zero(), out.tau_eq);
     out.tau_corr = -(p.kp.cwiseProduct(in.q - in.q_des) + p.kd.cwiseProduct(in.qd - in.qd_des));
     out.tau = out.tau_eq + out.tau_corr;  // s stays zero: no sliding surface in this law
     out.flags.split_valid = true;
