@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "ismc/core/errors.hpp"
+#include "ismc/run/interrupt.hpp"
 
 namespace ismc::app {
 
@@ -20,11 +21,20 @@ std::optional<DlccCriterion> criterion_option(const std::string& text) {
   return c;
 }
 
+CLI::Validator non_empty(const std::string& what) {
+  return CLI::Validator(
+      [what](std::string& value) {
+        return value.empty() ? fmt::format("expected {}, found an empty text", what) : std::string();
+      },
+      "", "NON_EMPTY");
+}
+
 void end_interrupted(const std::string& message) {
   std::fprintf(stderr, "\nismc: %s\n", message.c_str());
   std::fflush(stderr);
-  ::signal(SIGINT, SIG_DFL);
-  ::raise(SIGINT);
+  const int sig = interrupt_signal() != 0 ? interrupt_signal() : SIGINT;
+  ::signal(sig, SIG_DFL);
+  ::raise(sig);
   throw InputError(ErrorKind::output, "interrupted");
 }
 

@@ -18,6 +18,9 @@ namespace ismc::app {
 /// Parses "v1,v2,...,vn" into exactly n finite doubles; throws InputError(usage) naming the option.
 std::vector<double> parse_vector(const std::string& option, const std::string& text, int expected_count);
 
+/// A CLI11 check that refuses an empty value (`--out ''`): a usage error naming the option and `what` it expects.
+CLI::Validator non_empty(const std::string& what);
+
 /// Row-major nested JSON arrays of a matrix; a vector becomes a flat array.
 nlohmann::json to_json(const Eigen::MatrixXd& m);
 nlohmann::json to_json_vector(const Eigen::VectorXd& v);
@@ -25,8 +28,8 @@ nlohmann::json to_json_vector(const Eigen::VectorXd& v);
 /// --criterion: nullopt for an empty text, else ptp or tracking; refuses anything else (InputError(usage)).
 std::optional<DlccCriterion> criterion_option(const std::string& text);
 
-/// After Interrupted (run/parallel.hpp): prints message on stderr, then ends the process as the SIGINT would
-/// have (the shell sees 128 + SIGINT). The commands' outputs are whole or absent by then.
+/// After Interrupted (run/interrupt.hpp): prints message on stderr, then ends the process as the signal would
+/// have (the shell sees 128 + the signal). The commands' outputs are whole or absent by then.
 [[noreturn]] void end_interrupted(const std::string& message);
 
 /// Runs body with the MPI job of this process (campaign/sweep.hpp: rank 0 of 1 without a launcher). Under MPI

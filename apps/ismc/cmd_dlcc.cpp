@@ -202,13 +202,11 @@ std::string compare_table(const std::vector<std::string>& laws, const std::vecto
 }
 
 void write_outputs(const std::string& dir, const nlohmann::json& j, const std::string& csv) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir))
-    throw InputError(ErrorKind::output, fmt::format("{}: cannot create the output folder: {}", dir,
-                                                    ec ? ec.message() : std::string("not a folder")));
-  write_file_atomic((std::filesystem::path(dir) / "tried.csv").string(), csv);
-  write_file_atomic((std::filesystem::path(dir) / "dlcc.json").string(), j.dump(2) + "\n");
+  // Staged and renamed into place whole (io/staged_directory.hpp).
+  report::StagedDirectory staged(dir, "dlcc", {"tried.csv", "dlcc.json"});
+  write_file_atomic((staged.path() / "tried.csv").string(), csv);
+  write_file_atomic((staged.path() / "dlcc.json").string(), j.dump(2) + "\n");
+  staged.commit();
 }
 
 /// The capacity's statistics of a finished Monte Carlo set (rank 0).
@@ -314,6 +312,11 @@ void run_dlcc(const DlccArgs& a) {
   if (!a.bound) o.bound_m = default_bound_m(o.criterion);
   if (law) sc = with_controller(sc, *law);
   const double run_end = static_cast<double>(sc.expected_samples() - 1) * sc.period_s;
+  if (!(run_end > 0.0))
+    throw InputError(ErrorKind::bad_file,
+                     fmt::format("{}: sim.duration = {} s: the DLCC criteria need a run of at least one period "
+                                 "(sim.period = {} s)",
+                                 sc.source, sc.duration_s, sc.period_s));
   if (!(o.window_start_s < run_end))
     throw InputError(ErrorKind::usage, fmt::format("--window: expected a start before the end of the run ({} s), found {} s",
                                                    run_end, o.window_start_s));
@@ -387,7 +390,7 @@ void register_dlcc(CLI::App& app) {
   cmd->add_flag("--from-path-start", a->from_path_start,
                 "tracking: open the path-error window at the zero-payload run's first sample within the bound of the "
                 "path (fixed before the search, the same for every payload; torque bounds still count from t = 0)");
-  cmd->add_option("--out", a->out, "write DIR/dlcc.json and DIR/tried.csv");
+  cmd->add_option("--out", a->out, "write DIR/dlcc.json and DIR/tried.csv")->check(non_empty("a folder name"));
   cmd->add_option("--set", a->sets, "override a scenario value before validation, e.g. sim.duration=3 (repeatable)")
       ->allow_extra_args(false);
   cmd->add_option("--compare", a->compare, "comma-separated laws, e.g. smc,bl_smc,ismc,ctc,pd: one DLCC each");

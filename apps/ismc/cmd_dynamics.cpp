@@ -47,16 +47,28 @@ void run_dynamics(const DynamicsArgs& a) {
     const Model<double, N> model(robot.params<N>());
     Data<double, N> data(model);
     const VecN<double, N> qq = q, qqd = qd, qqdd = qdd;
+    // Every result is checked before anything is printed: an input that is finite but too large (a speed of
+    // 1e200 rad/s, a payload of 1e308 kg) overflows to inf or NaN, which JSON cannot hold.
+    const char* overflowed = nullptr;
+    const auto finite = [&](const char* name, const auto& m) -> const auto& {
+      if (overflowed == nullptr && !m.allFinite()) overflowed = name;
+      return m;
+    };
     nlohmann::json out;
     out["model"] = robot.name;
     out["dof"] = n;
-    out["M"] = to_json(mass_matrix(model, data, qq));
-    out["c"] = to_json_vector(coriolis(model, data, qq, qqd));
-    out["g"] = to_json_vector(gravity(model, data, qq));
-    out["tau"] = to_json_vector(rnea(model, data, qq, qqd, qqdd));
-    out["jacobian"] = to_json(jacobian(model, data, qq));
-    out["fk"] = to_json(data.tool_pose.matrix());
-    out["jdot_qd"] = to_json_vector(jacobian_dot_times_qdot(model, data, qq, qqd));
+    out["M"] = to_json(finite("M", mass_matrix(model, data, qq)));
+    out["c"] = to_json_vector(finite("c", coriolis(model, data, qq, qqd)));
+    out["g"] = to_json_vector(finite("g", gravity(model, data, qq)));
+    out["tau"] = to_json_vector(finite("tau", rnea(model, data, qq, qqd, qqdd)));
+    out["jacobian"] = to_json(finite("jacobian", jacobian(model, data, qq)));
+    out["fk"] = to_json(finite("fk", data.tool_pose.matrix()));
+    out["jdot_qd"] = to_json_vector(finite("jdot_qd", jacobian_dot_times_qdot(model, data, qq, qqd)));
+    if (overflowed != nullptr)
+      throw InputError(ErrorKind::numerical,
+                       fmt::format("{}: {} is not finite (it overflowed the range of double): --q, --qd, --qdd, the "
+                                   "payload and the model's values must be small enough for M qdd + c + g",
+                                   robot.name, overflowed));
     print_json(out);
   });
 }
@@ -67,9 +79,10 @@ void register_dynamics(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("dynamics", "M(q), c(q,qd), g(q), tau = M qdd + c + g, tool pose and Jacobian");
   cmd->add_option("--model", args->model, "built-in model name, model file or URDF file")->required();
   add_urdf_options(cmd, args->urdf);
-  cmd->add_option("--q", args->q, "joint angles q1,..,qn (rad)")->required();
-  cmd->add_option("--qd", args->qd, "joint speeds (rad/s), default 0");
-  cmd->add_option("--qdd", args->qdd, "joint accelerations (rad/s^2), default 0");
+  cmd->add_option("--q", args->q, "joint angles q1,..,qn (rad)")->required()->check(non_empty("n comma-separated angles"));
+  cmd->add_option("--qd", args->qd, "joint speeds (rad/s), default 0")->check(non_empty("n comma-separated speeds"));
+  cmd->add_option("--qdd", args->qdd, "joint accelerations (rad/s^2), default 0")
+      ->check(non_empty("n comma-separated accelerations"));
   cmd->add_option("--payload", args->payload, "payload mass (kg) replacing the model's")
       ->each([args](const std::string&) { args->payload_set = true; });
   cmd->callback([args] { run_dynamics(*args); });

@@ -25,8 +25,10 @@ void run_ik(const IkArgs& a) {
   const std::vector<double> p = parse_vector("--xyz", a.xyz, 3);
   std::vector<double> rpy;
   if (!a.rpy.empty()) rpy = parse_vector("--rpy", a.rpy, 3);
+  // Without --seed each joint starts at 0, or at the middle of its range when the limits exclude 0.
   std::vector<double> seed(static_cast<std::size_t>(n), 0.0);
-  if (!a.seed.empty()) seed = parse_vector("--seed", a.seed, n);
+  const bool seed_given = !a.seed.empty();
+  if (seed_given) seed = parse_vector("--seed", a.seed, n);
   const int rc = with_dof(n, [&](auto dof) {
     constexpr int N = decltype(dof)::value;
     const Model<double, N> model(robot.params<N>());
@@ -35,6 +37,7 @@ void run_ik(const IkArgs& a) {
     for (int i = 0; i < N; ++i) {
       const auto& l = model.link(i);
       q0(i) = seed[static_cast<std::size_t>(i)];
+      if (!seed_given && (q0(i) < l.q_min || q0(i) > l.q_max)) q0(i) = 0.5 * (l.q_min + l.q_max);
       if (q0(i) < l.q_min || q0(i) > l.q_max)
         throw InputError(ErrorKind::usage, fmt::format("--seed: joint {} = {} is outside its limits [{}, {}]", i + 1,
                                                        q0(i), l.q_min, l.q_max));
@@ -64,9 +67,14 @@ void register_ik(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("ik", "inverse kinematics by damped least squares, inside the joint limits");
   cmd->add_option("--model", args->model, "built-in model name, model file or URDF file")->required();
   add_urdf_options(cmd, args->urdf);
-  cmd->add_option("--xyz", args->xyz, "tool position x,y,z (m) in the world frame")->required();
-  cmd->add_option("--rpy", args->rpy, "tool orientation roll,pitch,yaw (rad, fixed axes x-y-z); position only if absent");
-  cmd->add_option("--seed", args->seed, "starting joint angles (rad), default 0");
+  cmd->add_option("--xyz", args->xyz, "tool position x,y,z (m) in the world frame")
+      ->required()
+      ->check(non_empty("x,y,z"));
+  cmd->add_option("--rpy", args->rpy, "tool orientation roll,pitch,yaw (rad, fixed axes x-y-z); position only if absent")
+      ->check(non_empty("roll,pitch,yaw"));
+  cmd->add_option("--seed", args->seed,
+                  "starting joint angles (rad), default 0 (the middle of the range for a joint whose limits exclude 0)")
+      ->check(non_empty("n comma-separated angles"));
   cmd->callback([args] { run_ik(*args); });
 }
 

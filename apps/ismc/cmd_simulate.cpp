@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "ismc/core/errors.hpp"
 #include "ismc/io/scenario.hpp"
+#include "ismc/io/staged_directory.hpp"
 #include "ismc/io/trajectory_csv.hpp"
 
 namespace ismc::app {
@@ -32,8 +33,12 @@ struct CompareArgs {
 };
 
 [[noreturn]] void stopped(const Scenario& sc, const ScenarioResult& r, const char* where) {
-  const std::string what = r.controller_status.empty() ? fmt::format("{} in {}", r.status, r.fail_quantity)
-                                                       : fmt::format("{} ({})", r.status, r.controller_status);
+  std::string what = r.controller_status.empty() ? fmt::format("{} in {}", r.status, r.fail_quantity)
+                                                 : fmt::format("{} ({})", r.status, r.controller_status);
+  if (r.status == "non_finite_state")
+    what = fmt::format("the state became non-finite ({} overflowed: a torque, disturbance or gain far beyond what "
+                       "the arm can take, or an integration that cannot resolve the motion)",
+                       r.fail_quantity);
   throw InputError(ErrorKind::numerical,
                    fmt::format("{}: the run stopped at t = {} s: {} ({} has the metrics up to there)", sc.name,
                                r.fail_time_s, what, where));
@@ -43,20 +48,19 @@ void run_simulate(const SimulateArgs& a) {
   // Everything is validated (and the reference built) before the output folder is touched.
   const Scenario sc = load_scenario(a.scenario, a.sets);
   const std::string dir = !a.out.empty() ? a.out : !sc.output_dir.empty() ? sc.output_dir : "out/" + sc.name;
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir))
-    throw InputError(ErrorKind::output, fmt::format("{}: cannot create the output folder: {}", dir,
-                                                    ec ? ec.message() : std::string("not a folder")));
+  // The folder is built beside the target and renamed into place whole (io/staged_directory.hpp): an earlier
+  // run's files never stay beside this run's, and a failure or a signal leaves the folder as it was.
+  report::StagedDirectory staged(dir, "simulate", {"trajectory.csv", "summary.json"});
   const std::string csv = sc.trajectory_csv ? (std::filesystem::path(dir) / "trajectory.csv").string() : std::string();
   const std::string summary = (std::filesystem::path(dir) / "summary.json").string();
   Trace trace;
   const ScenarioResult r = run_scenario(sc, csv.empty() ? nullptr : &trace);
-  if (!csv.empty()) write_trajectory_csv(csv, trace);
+  if (!csv.empty()) write_trajectory_csv((staged.path() / "trajectory.csv").string(), trace);
   nlohmann::json j = summary_json(sc, r);
   j["output"] = {{"dir", dir}, {"summary", summary}};
   j["output"]["trajectory_csv"] = csv.empty() ? nlohmann::json(nullptr) : nlohmann::json(csv);
-  write_file_atomic(summary, j.dump(2) + "\n");
+  write_file_atomic((staged.path() / "summary.json").string(), j.dump(2) + "\n");
+  staged.commit();
   print_json(j);
   if (!r.ok) stopped(sc, r, "summary.json");
 }
@@ -155,7 +159,8 @@ void register_simulate(CLI::App& app) {
   auto args = std::make_shared<SimulateArgs>();
   CLI::App* cmd = app.add_subcommand("simulate", "run a scenario file: DIR/trajectory.csv and DIR/summary.json");
   cmd->add_option("scenario", args->scenario, "scenario file (docs/scenario-format.md)")->required();
-  cmd->add_option("--out", args->out, "output folder (default: output.dir of the file, else out/<scenario name>)");
+  cmd->add_option("--out", args->out, "output folder (default: output.dir of the file, else out/<scenario name>)")
+      ->check(non_empty("a folder name"));
   cmd->add_option("--set", args->sets, "override a scenario value before validation, e.g. plant.payload.mass=0.5")
       ->allow_extra_args(false);
   cmd->callback([args] { run_simulate(*args); });

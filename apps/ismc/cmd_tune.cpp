@@ -21,6 +21,7 @@
 #include "ismc/core/errors.hpp"
 #include "ismc/io/scenario.hpp"
 #include "ismc/io/scenario_rewrite.hpp"
+#include "ismc/io/staged_directory.hpp"
 #include "ismc/io/sweep_spec.hpp"
 #include "ismc/io/trajectory_csv.hpp"
 #include "ismc/io/yaml_util.hpp"
@@ -165,12 +166,11 @@ void run_tune(const TuneArgs& a) {
   }
 
   const std::string dir = a.out;
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir))
-    throw InputError(ErrorKind::output, fmt::format("{}: cannot create the output folder: {}", dir,
-                                                    ec ? ec.message() : std::string("not a folder")));
+  // Staged beside the target and renamed into place whole (io/staged_directory.hpp). The staging folder is a
+  // sibling of the target, so a path relative to one is the same relative to the other.
+  report::StagedDirectory staged(dir, "tune", {"history.csv", "result.json", "tuned.yaml"});
   const std::filesystem::path d(dir);
+  const std::filesystem::path& stage = staged.path();
 
   TuneResult r;
   {
@@ -225,8 +225,9 @@ void run_tune(const TuneArgs& a) {
   if (best == nullptr) {
     j["best"] = nullptr;
     j["output"] = {{"dir", dir}, {"history", history_path}, {"result", result_path}, {"tuned", nullptr}};
-    write_file_atomic(history_path, history);
-    write_file_atomic(result_path, j.dump(2) + "\n");
+    write_file_atomic((stage / "history.csv").string(), history);
+    write_file_atomic((stage / "result.json").string(), j.dump(2) + "\n");
+    staged.commit();
     print_json(j);
     throw InputError(ErrorKind::unreachable,
                      fmt::format("{}: no feasible gains in {} evaluations (the budgets are not met; {} has them all)",
@@ -243,7 +244,7 @@ void run_tune(const TuneArgs& a) {
       r.objective, r.maximise ? "maximised" : "minimised", r.history.size(), r.algorithm, o.seed);
   for (const TuneBudget& b : r.budgets) comment += fmt::format("\nbudget {} <= {}", b.key, b.limit);
   const std::string tuned_text = rewrite_scenario_yaml(a.scenario, overrides, dir, comment);
-  const Scenario tuned = parse_scenario(tuned_text, tuned_path, dir);
+  const Scenario tuned = parse_scenario(tuned_text, tuned_path, stage.string());
   const ScenarioResult rerun = run_scenario(tuned);
   if (!same_run(rerun, set.empty() ? best->nominal : run_scenario(with_gains(sc, r.variables, best->x))))
     throw std::logic_error(fmt::format("{}: the tuned scenario does not re-simulate to the best evaluation's metrics",
@@ -252,9 +253,10 @@ void run_tune(const TuneArgs& a) {
                {"metrics", metrics_json(tuned, rerun)}};
   j["reproduced"] = true;
   j["output"] = {{"dir", dir}, {"history", history_path}, {"result", result_path}, {"tuned", tuned_path}};
-  write_file_atomic(history_path, history);
-  write_file_atomic(result_path, j.dump(2) + "\n");
-  write_file_atomic(tuned_path, tuned_text);
+  write_file_atomic((stage / "history.csv").string(), history);
+  write_file_atomic((stage / "result.json").string(), j.dump(2) + "\n");
+  write_file_atomic((stage / "tuned.yaml").string(), tuned_text);
+  staged.commit();
   print_json(j);
 }
 
@@ -272,7 +274,9 @@ void register_tune(CLI::App& app) {
   for (const std::string& n : tune_algorithms()) algorithms += (algorithms.empty() ? "" : ", ") + n;
   cmd->add_option("--objective", a->objective, "minimised metric or dlcc (maximised): " + objectives)->required();
   cmd->add_option("--budget", a->budgets, "KEY=VALUE constraint, repeatable: " + budgets)->allow_extra_args(false);
-  cmd->add_option("--out", a->out, "output folder: tuned.yaml, history.csv, result.json")->required();
+  cmd->add_option("--out", a->out, "output folder: tuned.yaml, history.csv, result.json")
+      ->required()
+      ->check(non_empty("a folder name"));
   cmd->add_option("--params", a->params, "comma-separated parameters of the law (default: every numeric one)");
   cmd->add_option("--joints", a->joints, "all or 1-based joints whose parameters are tuned (default all)");
   cmd->add_flag("--per-joint", a->per_joint, "one variable per joint instead of one shared by the tuned joints");

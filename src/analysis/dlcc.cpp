@@ -58,6 +58,10 @@ const char* to_string(DlccConstraint c) noexcept {
   return "unknown";
 }
 
+namespace {
+constexpr double kMinRelativeTolerance = 1e-12;
+}  // namespace
+
 std::string check_dlcc_options(const DlccOptions& o) {
   const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
   if (o.criterion != DlccCriterion::ptp && o.criterion != DlccCriterion::tracking)
@@ -66,6 +70,13 @@ std::string check_dlcc_options(const DlccOptions& o) {
   if (!positive(o.step_kg)) return fmt::format("step: expected a scan step > 0 kg, found {}", o.step_kg);
   if (!positive(o.tolerance_kg))
     return fmt::format("tolerance: expected a tolerance > 0 kg, found {}", o.tolerance_kg);
+  // The bracket [lo, hi] cannot shrink below the spacing of doubles near max: a tolerance under 1e-12 of the
+  // scan's range (about 4500 ulp) could never be met.
+  if (std::isfinite(o.max_kg) && o.tolerance_kg < kMinRelativeTolerance * std::max(1.0, o.max_kg))
+    return fmt::format("tolerance: expected a tolerance >= {:g} kg ({:g} of max = {} kg: a bracket cannot shrink "
+                       "below the spacing of doubles), found {}",
+                       kMinRelativeTolerance * std::max(1.0, o.max_kg), kMinRelativeTolerance, o.max_kg,
+                       o.tolerance_kg);
   if (!(std::isfinite(o.max_kg) && o.max_kg >= 0.0))
     return fmt::format("max: expected a finite payload >= 0 kg, found {}", o.max_kg);
   if (o.max_kg / o.step_kg > 1e5)
@@ -418,6 +429,9 @@ DlccResult search_dlcc(const DlccOptions& o, const DlccEvaluator& evaluate, cons
       std::vector<double> pts;
       for (std::size_t j = 1; j <= P; ++j)
         pts.push_back(lo + (hi - lo) * static_cast<double>(j) / static_cast<double>(P + 1));
+      // No double strictly inside the bracket is left to try (only reachable with a tolerance near the spacing
+      // of doubles; check_dlcc_options keeps it above): the bracket is as narrow as it can be.
+      if (!(pts.front() > lo && pts.back() < hi)) break;
       const std::vector<std::optional<DlccTrial>> r = pool.run(pts, "refine", pts.size());
       ++res.refine_rounds;
       std::size_t f = pts.size();

@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "ismc/core/errors.hpp"
+#include "ismc/run/interrupt.hpp"
 
 namespace ismc::report {
 
@@ -29,6 +30,7 @@ int run_process(const std::vector<std::string>& argv, const fs::path& workdir, s
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   const std::string dir = workdir.string();
+  const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) {
     ::close(fds[0]);
@@ -36,7 +38,8 @@ int run_process(const std::vector<std::string>& argv, const fs::path& workdir, s
     return -1;
   }
   if (pid == 0) {
-    // Child: only async-signal-safe calls until exec.
+    // Child: only async-signal-safe calls until exec. It dies with ismc, even on SIGKILL.
+    if (!set_death_signal(parent)) ::_exit(125);
     ::close(fds[0]);
     ::dup2(fds[1], STDOUT_FILENO);
     ::dup2(fds[1], STDERR_FILENO);
@@ -47,6 +50,7 @@ int run_process(const std::vector<std::string>& argv, const fs::path& workdir, s
     ::execv(args[0], args.data());
     ::_exit(127);
   }
+  const KillOnStop stop_guard(pid, false);
   ::close(fds[1]);
   char buf[4096];
   while (true) {

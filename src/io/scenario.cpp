@@ -18,6 +18,7 @@
 #include "ismc/control/registry.hpp"
 #include "ismc/core/errors.hpp"
 #include "ismc/io/model_file.hpp"
+#include "ismc/io/trajectory_csv.hpp"
 #include "ismc/io/urdf_model.hpp"
 #include "ismc/io/yaml_util.hpp"
 #include "ismc/model/builtin.hpp"
@@ -32,6 +33,12 @@ long Scenario::expected_samples() const noexcept {
 }
 
 namespace {
+
+/// The largest run `sim` may ask for, in RK4 plant steps (samples times steps per period): about an hour on one
+/// core of the machine of docs/PERFORMANCE.md.
+constexpr double kMaxPlantSteps = 1e9;
+/// The smallest Dormand-Prince relative tolerance: 100 times the double precision epsilon.
+constexpr double kMinRtol = 100 * 2.220446049250313e-16;
 
 using yaml::Field;
 using scenario_detail::TrajKind;
@@ -849,6 +856,10 @@ std::optional<double> read_sim(const Node& top, Scenario& sc) {
   }
   sc.rtol = positive_or(sim.child("rtol"), sc.rtol, "");
   sc.atol = positive_or(sim.child("atol"), sc.atol, "");
+  // Below about 100 ulp the error estimate is rounding noise: the step shrinks without end.
+  if (const Node r = sim.child("rtol"); r.present() && sc.rtol < kMinRtol)
+    r.field().fail(fmt::format("a relative tolerance >= {:g} (what double precision resolves)", kMinRtol),
+                   yaml::format_number(sc.rtol));
   sc.stiction_speed = positive_or(sim.child("stiction_speed"), sc.stiction_speed, "rad/s");
   {
     const Node d = sim.child("disturbance");
@@ -933,6 +944,19 @@ Scenario parse_root(const Field& root, const std::string& source, const std::str
   if (sc.duration_s / sc.period_s > 5e7)
     (dur.present() ? dur.field() : spec.section).fail(fmt::format("at most 5e7 periods ({} s)", yaml::format_number(5e7 * sc.period_s)),
                          yaml::format_number(sc.duration_s));
+  // Bounded work: a run of more than kMaxPlantSteps RK4 steps is refused before it starts (docs/scenario-format.md).
+  if (sc.integrator == Integrator::rk4) {
+    const double steps = static_cast<double>(sc.expected_samples()) * std::ceil(sc.period_s / sc.substep_s - 1e-9);
+    if (steps > kMaxPlantSteps) {
+      const Node sub = top.child("sim").child("substep");
+      (sub.present() ? sub.field() : dur.present() ? dur.field() : spec.section)
+          .fail(fmt::format("a run of at most {:.0e} plant steps (it would take {:.3g}: {} samples of {} RK4 steps; "
+                            "a longer sim.substep or a shorter sim.duration)",
+                            kMaxPlantSteps, steps, sc.expected_samples(),
+                            std::ceil(sc.period_s / sc.substep_s - 1e-9)),
+                sub.present() ? yaml::format_number(sc.substep_s) : yaml::format_number(sc.duration_s));
+    }
+  }
 
   // sensors
   read_sensors(top.child("sensors"), n, sc.sensors);
@@ -940,6 +964,25 @@ Scenario parse_root(const Field& root, const std::string& source, const std::str
   read_output(top, sc);
 
   refuse_unused_overrides(reg);
+
+  // Bounded memory, before the reference is built: its table ((3 n + 7) doubles a sample) and, with
+  // output.trajectory_csv, the trace and its CSV (io/trajectory_csv.hpp) must fit in half of this machine's memory.
+  {
+    const long samples = sc.expected_samples();
+    const double table = static_cast<double>(samples) * (3.0 * n + 7.0) * 8.0;
+    const double trace = sc.trajectory_csv ? trajectory_memory_bytes(n, samples) : 0.0;
+    const double half = 0.5 * physical_memory_bytes();
+    if (half > 0.0 && table + trace > half)
+      (dur.present() ? dur.field() : spec.section)
+          .fail(fmt::format("a run that fits in half of this machine's {:.1f} GiB of memory ({} samples need "
+                            "{:.1f} GiB: {:.1f} for the reference table{}; {}a shorter sim.duration or a longer "
+                            "sim.period)",
+                            2.0 * half / 1073741824.0, samples, (table + trace) / 1073741824.0, table / 1073741824.0,
+                            sc.trajectory_csv ? fmt::format(", {:.1f} for trajectory.csv", trace / 1073741824.0)
+                                              : std::string(),
+                            sc.trajectory_csv ? "output.trajectory_csv: false, " : ""),
+                yaml::format_number(sc.duration_s));
+  }
 
   // The reference last: everything it depends on is valid by now.
   build_reference(spec, sc.robot, initial_q, sc.period_s, sc.duration_s, sc.reference);

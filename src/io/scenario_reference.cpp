@@ -60,8 +60,20 @@ void check_table(const JointTable<double, N>& table, const TrajSpec& t, const Di
     }
     case TableFailure::singular:
       t.section.fail(what, fmt::format("a singular Jacobian at t = {:.6g} s (add diff_ik.damping)", r.fail_time_s));
-    case TableFailure::invalid_options:
+    case TableFailure::invalid_options: {
+      // The reader checks each setting alone; what is left is a pair that only fails together.
+      const double kh = opt.clik_gain * opt.period_s, k0h = opt.null_space_gain * opt.period_s;
+      if (!(kh < 2.0))
+        t.section.fail("diff_ik.clik_gain x sim.period below 2 (the stability limit of the table's closed-loop IK "
+                       "at its sampling; a smaller diff_ik.clik_gain or a shorter sim.period)",
+                       fmt::format("clik_gain = {:g} 1/s x period = {:g} s = {:g}", opt.clik_gain, opt.period_s, kh));
+      if (!(k0h < 2.0))
+        t.section.fail("diff_ik.null_space_gain x sim.period below 2 (a smaller diff_ik.null_space_gain or a shorter "
+                       "sim.period)",
+                       fmt::format("null_space_gain = {:g} 1/s x period = {:g} s = {:g}", opt.null_space_gain,
+                                   opt.period_s, k0h));
       t.section.fail("valid path and differential-IK settings", "settings the path builder refuses");
+    }
     case TableFailure::invalid_path:
       t.section.fail("a valid path", fmt::format("a path with status {}", to_string(r.status)));
     case TableFailure::non_finite:

@@ -19,15 +19,28 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path normalised_target(fs::path target) {
-  if (target.empty()) throw InputError(ErrorKind::usage, "--out: expected a folder name, found an empty text");
+fs::path normalised_target(fs::path target, const std::string& option) {
+  if (target.empty()) throw InputError(ErrorKind::usage, fmt::format("{}: expected a folder name, found an empty text", option));
   std::error_code ec;
   fs::path abs = fs::absolute(target, ec);
-  if (ec) throw InputError(ErrorKind::output, fmt::format("--out {}: {}", target.string(), ec.message()));
+  if (ec) throw InputError(ErrorKind::output, fmt::format("{} {}: {}", option, target.string(), ec.message()));
   abs = abs.lexically_normal();
   if (abs.filename().empty()) abs = abs.parent_path();  // "out/" -> "out"
-  if (abs == abs.root_path()) throw InputError(ErrorKind::output, "--out: refusing to write the report over /");
+  if (abs == abs.root_path()) throw InputError(ErrorKind::output, fmt::format("{}: refusing to write over /", option));
   return abs;
+}
+
+/// Whether every entry of the folder is a regular file named in `own` (an earlier run of the command).
+bool only_own_files(const fs::path& dir, const std::vector<std::string>& own) {
+  if (own.empty()) return false;
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    bool known = false;
+    for (const std::string& o : own) known = known || o == name;
+    if (!known || !it->is_regular_file(ec)) return false;
+  }
+  return !ec;
 }
 
 /// mkdtemp on "<prefix>XXXXXX"; throws InputError(output) on failure.
@@ -40,24 +53,29 @@ fs::path make_temp_dir(const std::string& prefix) {
 
 }  // namespace
 
-StagedDirectory::StagedDirectory(fs::path target) : target_(normalised_target(std::move(target))) {
+StagedDirectory::StagedDirectory(fs::path target, std::string command, std::vector<std::string> own_files,
+                                 std::string option)
+    : target_(normalised_target(std::move(target), option)), command_(std::move(command)) {
   std::error_code ec;
   const fs::file_status st = fs::symlink_status(target_, ec);
   if (fs::exists(st)) {
     if (!fs::is_directory(st))
-      throw InputError(ErrorKind::output, fmt::format("--out {}: exists and is not a folder", target_.string()));
+      throw InputError(ErrorKind::output, fmt::format("{} {}: exists and is not a folder", option, target_.string()));
     const bool empty = fs::is_empty(target_, ec);
-    if (!empty && !fs::exists(target_ / kReportMark, ec))
+    if (!empty && !fs::exists(target_ / kReportMark, ec) && !only_own_files(target_, own_files))
       throw InputError(ErrorKind::output,
-                       fmt::format("--out {}: a folder that is not empty and was not written by `ismc reproduce` "
+                       fmt::format("{} {}: a folder that is not empty and was not written by ismc "
                                    "(no {} in it); refusing to replace it",
-                                   target_.string(), kReportMark));
+                                   option, target_.string(), kReportMark));
   }
   fs::create_directories(target_.parent_path(), ec);
   if (ec)
     throw InputError(ErrorKind::output,
                      fmt::format("cannot create {}: {}", target_.parent_path().string(), ec.message()));
+  // Made and registered under the stop lock: a signal never finds it unregistered.
+  const std::unique_lock<std::recursive_mutex> lock = stop_lock();
   staging_ = make_temp_dir(target_.string() + ".tmp-");
+  stop_guard_.reset(staging_);
 }
 
 StagedDirectory::~StagedDirectory() {
@@ -67,7 +85,9 @@ StagedDirectory::~StagedDirectory() {
 }
 
 void StagedDirectory::commit() {
-  write_text(staging_ / kReportMark, "written by `ismc reproduce`; the folder is replaced by its next run\n");
+  write_text(staging_ / kReportMark, fmt::format("written by `ismc {}`; the folder is replaced by its next run\n", command_));
+  // A signal from here on waits until the new folder is in place (or the old one is back).
+  const std::unique_lock<std::recursive_mutex> lock = stop_lock();
   std::error_code ec;
   fs::path old;
   if (fs::exists(fs::symlink_status(target_, ec))) {
@@ -88,6 +108,7 @@ void StagedDirectory::commit() {
                                                     target_.string(), ec.message()));
   }
   committed_ = true;
+  stop_guard_.release();
   if (!old.empty()) fs::remove_all(old, ec);
 }
 

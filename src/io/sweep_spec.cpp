@@ -4,6 +4,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <limits>
 #include <filesystem>
 #include <numbers>
 
@@ -128,13 +129,21 @@ double sweep_uniform(std::uint64_t seed, std::size_t run, const std::string& key
   return static_cast<double>(x >> 11) * 0x1.0p-53;
 }
 
+// Saturating: a product of axes that overflows size_t counts as SIZE_MAX (refused by the run limit), never as
+// the small number it would wrap to.
 std::size_t SweepSpec::grid_points() const noexcept {
   std::size_t n = 1;
-  for (const SweepGridAxis& a : grid) n *= a.values.size();
+  for (const SweepGridAxis& a : grid) {
+    const std::size_t k = a.values.size();
+    n = k != 0 && n > std::numeric_limits<std::size_t>::max() / k ? std::numeric_limits<std::size_t>::max() : n * k;
+  }
   return n;
 }
 
-std::size_t SweepSpec::run_count() const noexcept { return grid_points() * static_cast<std::size_t>(draws); }
+std::size_t SweepSpec::run_count() const noexcept {
+  const std::size_t g = grid_points(), d = static_cast<std::size_t>(draws);
+  return d != 0 && g > std::numeric_limits<std::size_t>::max() / d ? std::numeric_limits<std::size_t>::max() : g * d;
+}
 
 std::vector<std::string> SweepSpec::keys() const {
   std::vector<std::string> k;

@@ -28,9 +28,12 @@ class AtomicFile {
  public:
   explicit AtomicFile(std::string path) : path_(std::move(path)) {
     std::string tmpl = path_ + ".tmp-XXXXXX";
+    // Made and registered under the stop lock: a signal removes it (run/interrupt.hpp).
+    const std::unique_lock<std::recursive_mutex> lock = stop_lock();
     const int fd = ::mkstemp(tmpl.data());
     if (fd < 0) fail("cannot create a temporary file beside it");
     tmp_ = tmpl;
+    stop_guard_.reset(tmp_);
     // mkstemp creates the file for its owner only; give it the permissions an ordinary new file gets.
     const mode_t mask = ::umask(0);
     ::umask(mask);
@@ -64,8 +67,12 @@ class AtomicFile {
       errno = flushed ? errno : err;
       fail("write error");
     }
-    if (std::rename(tmp_.c_str(), path_.c_str()) != 0) fail("cannot rename the temporary file over it");
-    tmp_.clear();
+    {
+      const std::unique_lock<std::recursive_mutex> lock = stop_lock();
+      if (std::rename(tmp_.c_str(), path_.c_str()) != 0) fail("cannot rename the temporary file over it");
+      tmp_.clear();
+      stop_guard_.release();
+    }
   }
 
  private:
@@ -77,6 +84,7 @@ class AtomicFile {
 
   std::string path_;
   std::string tmp_;
+  RemoveOnStop stop_guard_;
   std::FILE* file_ = nullptr;
 };
 
@@ -163,6 +171,16 @@ void write_trajectory_csv(const std::string& path, const Trace& trace) {
   });
   file.write(later.data(), later.size());
   file.commit();
+}
+
+double trajectory_memory_bytes(int dof, long samples) {
+  const double columns = 8.0 * dof + 7.0;
+  return static_cast<double>(samples) * columns * (8.0 + 12.5);
+}
+
+double physical_memory_bytes() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGESIZE);
+  return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 0.0;
 }
 
 void write_file_atomic(const std::string& path, std::string_view text) {

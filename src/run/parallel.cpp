@@ -1,7 +1,5 @@
-// The host's thread pool on oneTBB, and the interrupt flag (run/parallel.hpp).
+// The host's thread pool on oneTBB (run/parallel.hpp).
 #include "ismc/run/parallel.hpp"
-
-#include <signal.h>
 
 #include <algorithm>
 #include <atomic>
@@ -17,11 +15,6 @@
 namespace ismc {
 
 namespace {
-
-std::atomic<bool> g_interrupted{false};
-static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler needs a lock-free flag");
-
-extern "C" void on_interrupt(int) { g_interrupted.store(true); }
 
 /// What the threads of one run_parallel() call share.
 class Jobs {
@@ -98,21 +91,6 @@ void run_parallel(std::size_t count, int threads, const std::function<void(std::
     group.wait();
   });
   jobs.finish();
-}
-
-bool interrupted() noexcept { return g_interrupted.load(); }
-
-void install_interrupt_handler() noexcept {
-  struct sigaction sa {};
-  sa.sa_handler = on_interrupt;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = 0;
-  ::sigaction(SIGINT, &sa, nullptr);
-  ::sigaction(SIGTERM, &sa, nullptr);
-}
-
-void check_interrupted() {
-  if (interrupted()) throw Interrupted();
 }
 
 }  // namespace ismc

@@ -14,14 +14,18 @@ namespace {
 
 /// After a failed or non-finite integration step: the status and the quantity.
 template <int N>
-void integration_failure(double t, double T, bool step_ok, const VecN<double, N>& q, const VecN<double, N>& qd,
-                         SimResult<N>& res) noexcept {
+void integration_failure(double t, double T, bool step_ok, bool singular, const VecN<double, N>& q,
+                         const VecN<double, N>& qd, SimResult<N>& res) noexcept {
   if (!step_ok) {
-    // A step fails on a singular M(q) or on a state that stopped being finite inside the period.
+    // A step fails on a singular M(q) or on a state that stopped being finite inside the period (a stage of the
+    // step, or qdd, when q and qd at its start are still finite).
     res.fail_time_s = t;
-    if (q.allFinite() && qd.allFinite()) {
+    if (singular) {
       res.status = SimStatus::singular_mass_matrix;
       detail::set_quantity(res.fail_quantity, "M(q)", -1);
+    } else if (q.allFinite() && qd.allFinite()) {
+      res.status = SimStatus::non_finite_state;
+      detail::set_quantity(res.fail_quantity, "qdd", -1);
     } else {
       res.status = SimStatus::non_finite_state;
       int j = 0;
@@ -106,7 +110,7 @@ SimResult<N> run_closed_loop(const Model<double, N>& plant_model, SampleStage<N>
     } else {
       ok = plant.dopri5(t, T, h_dp, q, qd, out.u);
     }
-    integration_failure<N>(t, T, ok, q, qd, res);
+    integration_failure<N>(t, T, ok, !ok && plant.singular(), q, qd, res);
     if (res.status != SimStatus::ok) break;
   }
   res.metrics = acc.result();

@@ -4,11 +4,16 @@
 
 #include <gtest/gtest.h>
 
+#include <signal.h>
 #include <stdlib.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <string>
+#include <thread>
 
 #include "ismc/core/errors.hpp"
 #include "ismc/io/staged_directory.hpp"
@@ -96,6 +101,63 @@ TEST(GnuplotProgram, DrawsAFigureAndReportsAFailingScript) {
     EXPECT_EQ(e.kind(), ismc::ErrorKind::output);
     EXPECT_NE(std::string(e.what()).find("bad.gp"), std::string::npos) << e.what();
   }
+  fs::remove_all(dir);
+}
+
+/// The pid of a live (not zombie) process whose parent is `parent` and whose name is `comm`, 0 if none.
+pid_t child_named(pid_t parent, const std::string& comm) {
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream st(e.path() / "stat");
+    std::string line;
+    if (!std::getline(st, line)) continue;
+    const std::size_t open = line.find('('), close = line.rfind(')');
+    if (open == std::string::npos || close == std::string::npos) continue;
+    char state = 0;
+    long ppid = 0;
+    if (std::sscanf(line.c_str() + close + 1, " %c %ld", &state, &ppid) != 2) continue;
+    if (ppid == parent && state != 'Z' && line.substr(open + 1, close - open - 1) == comm)
+      return static_cast<pid_t>(std::stol(name));
+  }
+  return 0;
+}
+
+bool gone(pid_t pid) {
+  std::ifstream st("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  return !std::getline(st, line) || line.find(") Z ") != std::string::npos;
+}
+
+TEST(GnuplotProgram, GnuplotDiesWithItsParentEvenOnSigkill) {
+  const fs::path gnuplot = ismc::report::require_gnuplot();
+  const fs::path dir = fs::temp_directory_path() / ("ismc_gnuplot_kill_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  ismc::report::write_text(dir / "slow.gp", "pause 60\n");
+  const pid_t parent = ::fork();
+  ASSERT_GE(parent, 0);
+  if (parent == 0) {
+    try {
+      ismc::report::run_gnuplot(gnuplot, dir / "slow.gp", dir, "never.png");
+    } catch (...) {
+    }
+    ::_exit(0);
+  }
+  pid_t child = 0;
+  for (int i = 0; i < 500 && child == 0; ++i) {
+    child = child_named(parent, gnuplot.filename().string().substr(0, 15));
+    if (child == 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_NE(child, 0) << "gnuplot did not start";
+  ::kill(parent, SIGKILL);
+  ::waitpid(parent, nullptr, 0);
+  bool dead = false;
+  for (int i = 0; i < 200 && !dead; ++i) {
+    dead = gone(child);
+    if (!dead) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_TRUE(dead) << "gnuplot " << child << " outlived the killed ismc";
+  if (!dead) ::kill(child, SIGKILL);
   fs::remove_all(dir);
 }
 

@@ -34,6 +34,15 @@ void format_trajectory_csv(std::string& out, const Trace& trace);
 /// Writes the CSV of a run's trace to path (temporary file, then rename).
 void write_trajectory_csv(const std::string& path, const Trace& trace);
 
+/// Bytes of memory a run of `samples` samples with dof joints takes to record its trace and write it to
+/// trajectory.csv (the trace, 8 bytes a value, and the later half of the rows formatted while the first is
+/// written, at most 25 characters a value): (8 n + 7) (8 + 12.5) bytes a sample.
+double trajectory_memory_bytes(int dof, long samples);
+
+/// This machine's physical memory in bytes (0 if unknown). The scenario reader refuses a run whose reference
+/// table and trace need more than half of it (docs/scenario-format.md).
+double physical_memory_bytes();
+
 /// Writes text to path through a temporary file in the same folder and a rename.
 void write_file_atomic(const std::string& path, std::string_view text);
 

@@ -8,6 +8,8 @@
 #include <exception>
 #include <functional>
 
+#include "ismc/run/interrupt.hpp"
+
 namespace ismc {
 
 /// The thread count a request stands for: `threads` if > 0, else the hardware concurrency (at least 1).
@@ -28,15 +30,5 @@ using ParallelProgress = std::function<void(std::size_t done, std::size_t total,
 void run_parallel(std::size_t count, int threads, const std::function<void(std::size_t index, int worker)>& body,
                   const ParallelProgress& progress = {});
 
-/// Set by the SIGINT/SIGTERM handler of install_interrupt_handler(); checked between jobs.
-bool interrupted() noexcept;
-/// Installs handlers for SIGINT and SIGTERM that only set the flag (async-signal-safe).
-void install_interrupt_handler() noexcept;
-/// Thrown between jobs once interrupted() is set.
-struct Interrupted : std::exception {
-  const char* what() const noexcept override { return "interrupted"; }
-};
-/// Throws Interrupted if interrupted() is set.
-void check_interrupted();
 
 }  // namespace ismc

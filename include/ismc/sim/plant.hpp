@@ -20,17 +20,25 @@ template <int N> class Plant {
  public:
   Plant(const Model<double, N>& m, const SimOptions<N>& o) : model_(m), data_(model_), opt_(o) {}
 
-  /// qdd for state (q, qd) at time t under held torque u; false if M is singular.
+  /// qdd for state (q, qd) at time t under held torque u; false if M is singular or the state, the torque or
+  /// qdd is not finite (singular() tells which).
   bool accel(double t, const VecN<double, N>& q, const VecN<double, N>& qd, const VecN<double, N>& u,
              VecN<double, N>& qdd) noexcept {
     VecN<double, N> tau = u;
     if (opt_.friction)
       for (int i = 0; i < N; ++i) tau(i) -= friction_torque(model_.link(i), qd(i), opt_.stiction_speed);
     if (opt_.disturbance.active()) tau += opt_.disturbance.at(t);
-    if (forward_dynamics(model_, data_, q, qd, tau) != Status::ok) return false;
+    if (const Status st = forward_dynamics(model_, data_, q, qd, tau); st != Status::ok) {
+      singular_ = st == Status::singular_matrix && q.allFinite() && qd.allFinite() && tau.allFinite();
+      return false;
+    }
     qdd = data_.qdd;
     return true;
   }
+
+  /// After a failed accel(), rk4() or dopri5(): true if it failed on a singular M(q) at a finite state, false if
+  /// the state (or the torque, or qdd) had stopped being finite, or the step size collapsed.
+  bool singular() const noexcept { return singular_; }
 
   /// Classical RK4 over [t, t + h].
   bool rk4(double t, double h, VecN<double, N>& q, VecN<double, N>& qd, const VecN<double, N>& u) noexcept {
@@ -64,7 +72,10 @@ template <int N> class Plant {
     const double tend = t0 + T;
     int guard = 0;
     while (t < tend - 1e-15 * T) {
-      if (++guard > 100000) return false;
+      if (++guard > 100000) {
+        singular_ = false;
+        return false;
+      }
       if (t + h > tend) h = tend - t;
       V kq[7], kv[7];
       const auto f = [&](int i, double ti, const V& qi, const V& vi) {
@@ -94,7 +105,10 @@ template <int N> class Plant {
         const double sv = opt_.dopri_atol + opt_.dopri_rtol * std::max(std::abs(qd(i)), std::abs(vn(i)));
         err = std::max(err, std::max(std::abs(eq(i)) / sq, std::abs(ev(i)) / sv));
       }
-      if (!std::isfinite(err)) return false;
+      if (!std::isfinite(err)) {
+        singular_ = false;
+        return false;
+      }
       const double fac = err > 0 ? std::min(5.0, std::max(0.2, 0.9 * std::pow(err, -0.2))) : 5.0;
       if (err <= 1.0) {
         t += h;
@@ -113,6 +127,7 @@ template <int N> class Plant {
   const Model<double, N>& model_;
   Data<double, N> data_;
   const SimOptions<N>& opt_;
+  bool singular_ = false;
 };
 
 }  // namespace ismc
