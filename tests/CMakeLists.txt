@@ -42,6 +42,14 @@ add_test(NAME Firmware.McuSafeCheckRejectsHostHeaders
 if [ -f \"$d/CTestTestfile.cmake\" ]; then exec ctest --test-dir \"$d\" -R mcu_safe --output-on-failure; fi; done; \
 echo 'no firmware build (make firmware)'; exit 1")
 
+# `ismc pil --qemu` under SIGINT, SIGTERM, SIGHUP and SIGKILL at seeded random moments: it ends as the signal
+# would, no process it started outlives it, no output and no temporary folder is left (tests/pil/pil_signal_check.py;
+# skipped, exit 77, without qemu-system-arm).
+add_test(NAME PilCli.SignalsLeaveNoEmulatorTempFolderOrOutput
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/pil/pil_signal_check.py
+                 --ismc $<TARGET_FILE:ismc> --source ${PROJECT_SOURCE_DIR})
+set_tests_properties(PilCli.SignalsLeaveNoEmulatorTempFolderOrOutput PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
 # `ismc sweep` from the command line: an interrupted sweep resumes to the same runs.csv, and (with MPI, in the
 # Release tree: Open MPI's own allocations are not this project's to sanitize) 2 ranks write the 2-thread
 # run's runs.csv.

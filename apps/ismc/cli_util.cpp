@@ -20,11 +20,11 @@ std::optional<DlccCriterion> criterion_option(const std::string& text) {
   return c;
 }
 
-void end_interrupted(const std::string& message) {
+void end_interrupted(const std::string& message, int sig) {
   std::fprintf(stderr, "\nismc: %s\n", message.c_str());
   std::fflush(stderr);
-  ::signal(SIGINT, SIG_DFL);
-  ::raise(SIGINT);
+  ::signal(sig, SIG_DFL);
+  ::raise(sig);
   throw InputError(ErrorKind::output, "interrupted");
 }
 

@@ -1,5 +1,6 @@
 #pragma once
 // Helpers shared by the subcommands: parsing vectors from the command line, printing JSON.
+#include <csignal>
 #include <functional>
 
 #include <CLI/CLI.hpp>
@@ -25,9 +26,9 @@ nlohmann::json to_json_vector(const Eigen::VectorXd& v);
 /// --criterion: nullopt for an empty text, else ptp or tracking; refuses anything else (InputError(usage)).
 std::optional<DlccCriterion> criterion_option(const std::string& text);
 
-/// After Interrupted (run/parallel.hpp): prints message on stderr, then ends the process as the SIGINT would
-/// have (the shell sees 128 + SIGINT). The commands' outputs are whole or absent by then.
-[[noreturn]] void end_interrupted(const std::string& message);
+/// After Interrupted (run/parallel.hpp): prints message on stderr, then ends the process as signal `sig` would
+/// have (the shell sees 128 + sig; default SIGINT). The commands' outputs are whole or absent by then.
+[[noreturn]] void end_interrupted(const std::string& message, int sig = SIGINT);
 
 /// Runs body with the MPI job of this process (campaign/sweep.hpp: rank 0 of 1 without a launcher). Under MPI
 /// with several ranks an error on one rank ends the whole job with its exit code, so that the other ranks do

@@ -1,7 +1,10 @@
 // ismc pil: a scenario in processor-in-the-loop against the firmware (QEMU, a serial board, or the host twin of
 // the firmware's pipeline); DIR/trajectory.csv and DIR/summary.json as `ismc simulate` writes them, plus the
 // firmware's counters and cost per step (docs/pil.md).
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <sstream>
 #include <memory>
 #include <string>
 #include <system_error>
@@ -15,6 +18,7 @@
 #include "ismc/io/scenario.hpp"
 #include "ismc/io/trajectory_csv.hpp"
 #include "ismc/pil/pil.hpp"
+#include "ismc/run/parallel.hpp"
 
 namespace ismc::app {
 
@@ -31,7 +35,48 @@ struct PilArgs {
   std::string elf;
   double timeout = 5.0;
   int link_timeout_ms = 30000;
+  std::string link_faults;
 };
+
+/// --link-faults "corrupt=0.01,drop=0.01,duplicate=0.01,reorder=0.01,delay=0.01,delay_s=0.02,silence_every=2000,
+/// silence_s=1,miss_timeout_s=0.25,seed=14" (docs/pil.md, "Soak").
+LinkFaults parse_link_faults(const std::string& text) {
+  LinkFaults f;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) {
+    const std::size_t eq = item.find('=');
+    const std::string key = item.substr(0, eq);
+    const std::string value = eq == std::string::npos ? std::string() : item.substr(eq + 1);
+    char* end = nullptr;
+    const double v = std::strtod(value.c_str(), &end);
+    const bool number = !value.empty() && end != nullptr && *end == '\0' && std::isfinite(v);
+    const auto bad = [&](const char* expected) {
+      throw InputError(ErrorKind::usage, fmt::format("--link-faults: {}: expected {}, found '{}'", key, expected, value));
+    };
+    double* rate = key == "corrupt" ? &f.corrupt : key == "drop" ? &f.drop : key == "duplicate" ? &f.duplicate
+                 : key == "reorder" ? &f.reorder : key == "delay" ? &f.delay : nullptr;
+    if (rate != nullptr) {
+      if (!number || v < 0 || v > 1) bad("a probability in [0, 1]");
+      *rate = v;
+    } else if (key == "delay_s" || key == "silence_s" || key == "miss_timeout_s") {
+      if (!number || v < 0 || v > 600 || (key == "miss_timeout_s" && v <= 0)) bad("seconds in (0, 600]");
+      (key == "delay_s" ? f.delay_s : key == "silence_s" ? f.silence_s : f.miss_timeout_s) = v;
+    } else if (key == "silence_every" || key == "seed") {
+      if (!number || v < 0 || v != std::floor(v) || v > 9e15) bad("a whole number >= 0");
+      if (key == "seed") f.seed = static_cast<std::uint64_t>(v);
+      else f.silence_every = static_cast<long>(v);
+    } else {
+      throw InputError(ErrorKind::usage,
+                       fmt::format("--link-faults: expected keys corrupt, drop, duplicate, reorder, delay, delay_s, "
+                                   "silence_every, silence_s, miss_timeout_s, seed; found '{}'", item));
+    }
+  }
+  if (f.corrupt + f.drop + f.duplicate + f.reorder + f.delay > 1)
+    throw InputError(ErrorKind::usage, "--link-faults: the rates add up to more than 1");
+  if (f.delay > 0 && !(f.delay_s < f.miss_timeout_s))
+    throw InputError(ErrorKind::usage, "--link-faults: delay_s must be below miss_timeout_s (a delayed frame is answered)");
+  return f;
+}
 
 void run(const PilArgs& a) {
   const int targets = (a.qemu ? 1 : 0) + (a.twin ? 1 : 0) + (a.serial.empty() ? 0 : 1);
@@ -48,8 +93,10 @@ void run(const PilArgs& a) {
   o.elf = a.elf;
   o.exchange_timeout_s = a.timeout;
   o.link_timeout_ms = static_cast<std::uint16_t>(a.link_timeout_ms);
+  if (!a.link_faults.empty()) o.faults = parse_link_faults(a.link_faults);
   const std::string dir = !a.out.empty() ? a.out : "out/" + sc.name + "_pil";
   std::error_code ec;
+  const bool dir_existed = std::filesystem::exists(dir, ec);
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir))
     throw InputError(ErrorKind::output, fmt::format("{}: cannot create the output folder: {}", dir,
@@ -57,7 +104,21 @@ void run(const PilArgs& a) {
   const std::string csv = sc.trajectory_csv ? (std::filesystem::path(dir) / "trajectory.csv").string() : std::string();
   const std::string summary = (std::filesystem::path(dir) / "summary.json").string();
   Trace trace;
-  const PilResult r = run_pil(sc, o, csv.empty() ? nullptr : &trace);
+  // SIGINT, SIGTERM, SIGHUP: the run stops within 0.1 s, the emulator is stopped and reaped and its folder
+  // removed (pil_link.cpp), no output is written, and the program ends as the signal would (docs/pil.md).
+  install_interrupt_handler();
+  const auto interrupted_end = [&] {
+    std::error_code rm;
+    if (!dir_existed && std::filesystem::is_empty(dir, rm)) std::filesystem::remove(dir, rm);
+    end_interrupted("interrupted: the target was stopped, nothing was written", interrupt_signal());
+  };
+  PilResult r;
+  try {
+    r = run_pil(sc, o, csv.empty() ? nullptr : &trace);
+    check_interrupted();
+  } catch (const Interrupted&) {
+    interrupted_end();
+  }
   if (!csv.empty()) write_trajectory_csv(csv, trace);
   nlohmann::json j = pil_summary_json(sc, r);
   j["output"] = {{"dir", dir}, {"summary", summary}};
@@ -89,6 +150,9 @@ void register_pil(CLI::App& app) {
   cmd->add_option("--timeout", a->timeout, "seconds to wait for each answer of the target")->capture_default_str();
   cmd->add_option("--link-timeout", a->link_timeout_ms, "the firmware's link timeout while running (ms)")
       ->capture_default_str();
+  cmd->add_option("--link-faults", a->link_faults,
+                  "a soak: faults injected into the sample frames, e.g. corrupt=0.01,drop=0.01,duplicate=0.01,"
+                  "reorder=0.01,delay=0.01,silence_every=2000,silence_s=1,seed=14 (docs/pil.md)");
   cmd->add_option("--out", a->out, "output folder (default out/<scenario name>_pil)");
   cmd->add_option("--set", a->sets, "override a scenario value before validation, e.g. sim.duration=3")
       ->allow_extra_args(false);

@@ -51,6 +51,8 @@ struct Override {
 struct Registry {
   std::map<std::string, Override> overrides;
   std::map<std::string, std::vector<std::string>> allowed;
+  /// Where each dotted path that was read is given: "file:line", "--set key=value", or where it would go.
+  std::map<std::string, std::string> where;
 };
 
 std::string join_keys(const std::vector<std::string>& keys) {
@@ -89,14 +91,15 @@ class Node {
     const std::string p = child_path(path_, key);
     if (auto it = reg_->overrides.find(p); it != reg_->overrides.end()) {
       it->second.used = true;
+      reg_->where[p] = "--set " + it->second.text;
       return Node(reg_, p, it->second.field, it->second.field);
     }
     if (present()) {
       if (!field_->is_map()) field_->fail("a mapping");
-      if (std::optional<Field> c = field_->get(key)) return Node(reg_, p, *c, *c);
-      return Node(reg_, p, std::nullopt, *field_);
+      if (std::optional<Field> c = field_->get(key)) return record(Node(reg_, p, *c, *c));
+      return record(Node(reg_, p, std::nullopt, *field_));
     }
-    return Node(reg_, p, std::nullopt, field_ ? *field_ : anchor_);
+    return record(Node(reg_, p, std::nullopt, field_ ? *field_ : anchor_));
   }
 
   /// Declares the keys this mapping admits; refuses a non-mapping, unknown and repeated keys.
@@ -119,6 +122,13 @@ class Node {
   }
 
  private:
+  /// Notes where n's value is given (its key's line) or, absent, the line of the nearest mapping that is.
+  static Node record(Node n) {
+    const Field& at = n.field_ ? *n.field_ : n.anchor_;
+    n.reg_->where[n.path_] = at.line() > 0 ? fmt::format("{}:{}", at.source(), at.line()) : at.source();
+    return n;
+  }
+
   Registry* reg_;
   std::string path_;
   std::optional<Field> field_;
@@ -945,6 +955,7 @@ Scenario parse_root(const Field& root, const std::string& source, const std::str
   build_reference(spec, sc.robot, initial_q, sc.period_s, sc.duration_s, sc.reference);
   initial_state(initial_q, iqd.present(), sc);
   resolve_estimators(sc);
+  sc.key_where = std::move(reg.where);
   return sc;
 }
 

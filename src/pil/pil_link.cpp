@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/un.h>
@@ -23,7 +24,9 @@
 #include <fmt/format.h>
 
 #include "ismc/core/errors.hpp"
+#include "ismc/link/message_check.hpp"
 #include "ismc/pil/pil.hpp"
+#include "ismc/run/parallel.hpp"
 
 namespace ismc {
 
@@ -35,6 +38,19 @@ using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 [[noreturn]] void fail_firmware(const std::string& what) { throw InputError(ErrorKind::firmware, what); }
+
+/// The wire name of a target -> host message type.
+const char* type_name(std::uint8_t t) {
+  switch (static_cast<link::MsgType>(t)) {
+    case link::MsgType::ack: return "ack";
+    case link::MsgType::hello_reply: return "hello_reply";
+    case link::MsgType::telemetry: return "telemetry";
+    case link::MsgType::fault_report: return "fault_report";
+    case link::MsgType::pil_duties: return "pil_duties";
+    case link::MsgType::counters: return "counters";
+    default: return "frame";
+  }
+}
 
 bool on_path(const std::string& name) {
   if (name.find('/') != std::string::npos) return ::access(name.c_str(), X_OK) == 0;
@@ -54,6 +70,37 @@ std::string icount_option() {
   return env != nullptr && *env != '\0' ? std::string(env) : std::string("shift=6,align=off,sleep=off");
 }
 
+/// The private folders of `ismc pil --qemu` are named ismc-pil-<pid of ismc>-XXXXXX in the temporary folder.
+/// They exist only while the emulator starts (until its socket accepts the connection; the socket and the log
+/// are unlinked then), so only a SIGKILL of ismc in that second leaves one; the next start removes every such
+/// folder of this user whose ismc process is gone (docs/pil.md, "Signals").
+void sweep_stale_folders(const fs::path& tmp) {
+  std::error_code ec;
+  for (const fs::directory_entry& e : fs::directory_iterator(tmp, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("ismc-pil-", 0) != 0) continue;
+    const std::size_t dash = name.find('-', 9);
+    if (dash == std::string::npos) continue;
+    const long pid = std::strtol(name.substr(9, dash - 9).c_str(), nullptr, 10);
+    struct stat st {};
+    if (pid <= 0 || ::lstat(e.path().c_str(), &st) != 0 || !S_ISDIR(st.st_mode) || st.st_uid != ::getuid()) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // its ismc still runs
+    fs::remove_all(e.path(), ec);
+  }
+}
+
+/// Kills and reaps the emulator (SIGTERM, then SIGKILL after 0.5 s).
+void stop_emulator(pid_t pid) {
+  ::kill(pid, SIGTERM);
+  for (int i = 0; i < 100; ++i) {
+    if (::waitpid(pid, nullptr, WNOHANG) == pid) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ::kill(pid, SIGKILL);
+  while (::waitpid(pid, nullptr, 0) < 0 && errno == EINTR) {
+  }
+}
+
 /// QEMU's mps2-an385 running the image, its UART0 on a Unix socket in a private temporary folder.
 class QemuLink final : public PilLink {
  public:
@@ -64,11 +111,20 @@ class QemuLink final : public PilLink {
     if (!on_path(o.qemu))
       fail_firmware(fmt::format("{}: not found (Debian package qemu-system-arm; scripts/install-deps installs it)",
                                 o.qemu));
-    std::string tmpl = (fs::temp_directory_path() / "ismc-pil-XXXXXX").string();
+    const fs::path tmp = fs::temp_directory_path();
+    sweep_stale_folders(tmp);
+    std::string tmpl = (tmp / fmt::format("ismc-pil-{}-XXXXXX", ::getpid())).string();
     if (::mkdtemp(tmpl.data()) == nullptr) fail_firmware(fmt::format("cannot create a folder for the emulator: {}", std::strerror(errno)));
     const fs::path dir = tmpl;
     const std::string sock = (dir / "uart0.sock").string();
     const std::string log = (dir / "qemu.log").string();
+    // The log is opened here and kept open: it stays readable after its folder is removed.
+    const int log_fd = ::open(log.c_str(), O_RDWR | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
+    if (log_fd < 0) {
+      const int err = errno;
+      fs::remove_all(dir);
+      fail_firmware(fmt::format("{}: cannot create the emulator's log: {}", log, std::strerror(err)));
+    }
     const std::vector<std::string> args = {o.qemu,
                                            "-M",
                                            "mps2-an385",
@@ -91,21 +147,28 @@ class QemuLink final : public PilLink {
       std::stringstream ss(extra);
       for (std::string w; ss >> w;) argv_all.push_back(w);
     }
+    const auto cleanup = [&] {
+      ::close(log_fd);
+      std::error_code ec;
+      fs::remove_all(dir, ec);
+    };
+    const pid_t parent = ::getpid();
     const pid_t pid = ::fork();
     if (pid < 0) {
-      fs::remove_all(dir);
-      fail_firmware(fmt::format("cannot start {}: {}", o.qemu, std::strerror(errno)));
+      const int err = errno;
+      cleanup();
+      fail_firmware(fmt::format("cannot start {}: {}", o.qemu, std::strerror(err)));
     }
     if (pid == 0) {
-      // Child: the emulator, its output into the log, no terminal input.
+      // Child: the emulator, its output into the log, no terminal input. Its own process group keeps a
+      // terminal's Ctrl-C away from it (the host stops it itself); the parent-death signal ends it if the host
+      // dies without doing so (SIGKILL), and the getppid() check closes the race of a parent gone before it.
+      ::setpgid(0, 0);
+      if (::prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || ::getppid() != parent) ::_exit(126);
       const int in = ::open("/dev/null", O_RDONLY);
-      const int out = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       if (in >= 0) ::dup2(in, 0);
-      if (out >= 0) {
-        ::dup2(out, 1);
-        ::dup2(out, 2);
-      }
-      ::setpgid(0, 0);  // a terminal's Ctrl-C reaches the host, which then stops the emulator itself
+      ::dup2(log_fd, 1);
+      ::dup2(log_fd, 2);
       std::vector<char*> argv;
       for (const std::string& a : argv_all) argv.push_back(const_cast<char*>(a.c_str()));
       argv.push_back(nullptr);
@@ -117,9 +180,14 @@ class QemuLink final : public PilLink {
     int fd = -1;
     while (fd < 0) {
       int status = 0;
+      if (interrupted()) {
+        stop_emulator(pid);
+        cleanup();
+        throw Interrupted();
+      }
       if (::waitpid(pid, &status, WNOHANG) == pid) {
-        const std::string text = slurp(log);
-        fs::remove_all(dir);
+        const std::string text = slurp_fd(log_fd);
+        cleanup();
         fail_firmware(fmt::format("{} exited before its UART connected (status {}): {}", o.qemu, status, text));
       }
       fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
@@ -132,58 +200,56 @@ class QemuLink final : public PilLink {
       }
       if (fd < 0) {
         if (seconds_since(t0) > o.connect_timeout_s) {
-          ::kill(pid, SIGKILL);
-          ::waitpid(pid, nullptr, 0);
-          const std::string text = slurp(log);
-          fs::remove_all(dir);
+          stop_emulator(pid);
+          const std::string text = slurp_fd(log_fd);
+          cleanup();
           fail_firmware(fmt::format("{}: its UART socket did not accept a connection within {} s: {}", o.qemu,
                                     o.connect_timeout_s, text));
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
       }
     }
-    return std::unique_ptr<PilLink>(new QemuLink(fd, pid, dir, log, o));
+    // Connected: the folder has served its purpose (the emulator keeps its listening socket and its log open).
+    ::unlink(sock.c_str());
+    ::unlink(log.c_str());
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+    return std::unique_ptr<PilLink>(new QemuLink(fd, pid, log_fd, o));
   }
 
   ~QemuLink() override {
     if (fd_ >= 0) ::close(fd_);
     fd_ = -1;
-    ::kill(pid_, SIGTERM);
-    bool gone = false;
-    for (int i = 0; i < 200 && !gone; ++i) {
-      if (::waitpid(pid_, nullptr, WNOHANG) == pid_) gone = true;
-      else std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    if (!gone) {
-      ::kill(pid_, SIGKILL);
-      ::waitpid(pid_, nullptr, 0);
-    }
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
+    stop_emulator(pid_);
+    ::close(log_fd_);
   }
 
-  std::string log() const override { return slurp(log_); }
+  std::string log() const override { return slurp_fd(log_fd_); }
 
- private:
-  QemuLink(int fd, pid_t pid, fs::path dir, std::string log, const PilOptions& o)
-      : PilLink(fd, fmt::format("QEMU mps2-an385 ({})", o.elf.empty() ? default_firmware_image() : o.elf),
-                o.exchange_timeout_s),
-        pid_(pid),
-        dir_(std::move(dir)),
-        log_(std::move(log)) {}
-
-  static std::string slurp(const std::string& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    std::string s = ss.str();
+  /// The emulator's output so far, from the start of its log.
+  static std::string slurp_fd(int fd) {
+    std::string s;
+    char buf[4096];
+    for (off_t at = 0;;) {
+      const ssize_t n = ::pread(fd, buf, sizeof buf, at);
+      if (n <= 0) break;
+      s.append(buf, static_cast<std::size_t>(n));
+      at += n;
+      if (s.size() > (1u << 20)) break;
+    }
     while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
     return s.empty() ? std::string("(no output)") : s;
   }
 
+ private:
+  QemuLink(int fd, pid_t pid, int log_fd, const PilOptions& o)
+      : PilLink(fd, fmt::format("QEMU mps2-an385 ({})", o.elf.empty() ? default_firmware_image() : o.elf),
+                o.exchange_timeout_s),
+        pid_(pid),
+        log_fd_(log_fd) {}
+
   pid_t pid_;
-  fs::path dir_;
-  std::string log_;
+  int log_fd_;
 };
 
 speed_t baud_constant(int baud) {
@@ -237,6 +303,15 @@ class SerialLink final : public PilLink {
   SerialLink(int fd, const PilOptions& o) : PilLink(fd, o.serial, o.exchange_timeout_s) {}
 };
 
+/// A connected descriptor given by the caller (PilTarget::stream).
+class StreamLink final : public PilLink {
+ public:
+  explicit StreamLink(const PilOptions& o) : PilLink(o.stream_fd, "the target on the stream", o.exchange_timeout_s) {}
+  ~StreamLink() override {
+    if (fd_ >= 0) ::close(fd_);
+  }
+};
+
 }  // namespace
 
 std::string default_firmware_image() {
@@ -257,6 +332,9 @@ std::unique_ptr<PilLink> PilLink::open(const PilOptions& o) {
   switch (o.target) {
     case PilTarget::qemu: return QemuLink::start(o);
     case PilTarget::serial: return SerialLink::start(o);
+    case PilTarget::stream:
+      if (o.stream_fd < 0) throw InputError(ErrorKind::usage, "the stream target needs a connected descriptor");
+      return std::unique_ptr<PilLink>(new StreamLink(o));
     case PilTarget::twin: break;
   }
   throw InputError(ErrorKind::usage, "the twin target runs on the host and has no link");
@@ -277,17 +355,29 @@ void PilLink::write_bytes(const std::uint8_t* data, std::size_t n) {
       continue;
     }
     if (w < 0 && errno != EINTR && errno != EAGAIN) fail(fmt::format("write failed: {}", std::strerror(errno)));
+    check_interrupted();
     if (seconds_since(t0) > exchange_timeout_s_) fail("write timed out");
     pollfd p{fd_, POLLOUT, 0};
     ::poll(&p, 1, 10);
   }
 }
 
+void PilLink::check(std::uint8_t type, std::uint16_t seq, const link::FieldError& e) const {
+  if (!e) return;
+  const std::string field = e.joint >= 0 ? fmt::format("{}[{}] (joint {})", e.field, e.joint, e.joint + 1) : e.field;
+  fail(fmt::format("a firmware fault: {} frame seq {} has {} = {}, expected {} (its CRC and length are good, its "
+                   "content is not what the firmware sends); refused, nothing of it applied",
+                   type_name(type), seq, field, e.value, e.expected));
+}
+
 void PilLink::dispatch(const link::FrameView& f) {
   Pending p{f.type, 0, std::vector<std::uint8_t>(f.payload, f.payload + f.len)};
   if (f.type == static_cast<std::uint8_t>(link::MsgType::fault_report)) {
     link::FaultReport r;
-    if (link::decode_message(f, r)) faults_.push_back(r);
+    if (link::decode_message(f, r)) {
+      check(f.type, f.seq, link::check_fields(r));
+      faults_.push_back(r);
+    }
     return;
   }
   if (f.type == static_cast<std::uint8_t>(link::MsgType::ack)) {
@@ -295,7 +385,25 @@ void PilLink::dispatch(const link::FrameView& f) {
     if (link::decode_message(f, a)) p.seq = a.command_seq;
   } else if (f.type == static_cast<std::uint8_t>(link::MsgType::pil_duties)) {
     link::PilDuties d;
-    if (link::decode_message(f, d)) p.seq = d.sample_seq;
+    if (link::decode_message(f, d)) {
+      p.seq = d.sample_seq;
+      // A soak's bookkeeping: an answer to a frame that must not be acted upon, or a second answer.
+      std::uint8_t& st = seq_state_[d.sample_seq];
+      if (st == 2) {
+        ++bad_answers_;
+        return;
+      }
+      if (st == 3) {
+        ++extra_answers_;
+        return;
+      }
+      if (st == 4) {  // its period already ran with zero duty
+        ++late_answers_;
+        st = 3;
+        return;
+      }
+      if (st == 1) st = 3;
+    }
   }
   inbox_.push_back(std::move(p));
 }
@@ -310,10 +418,11 @@ bool PilLink::wait_frame(std::uint8_t type, int seq, double timeout_s, std::vect
         return true;
       }
     }
+    check_interrupted();  // a SIGINT, SIGTERM or SIGHUP (run/parallel.hpp) ends the wait within 0.1 s
     const double left = timeout_s - seconds_since(t0);
     if (left <= 0) return false;
     pollfd p{fd_, POLLIN, 0};
-    const int r = ::poll(&p, 1, static_cast<int>(left * 1000.0) + 1);
+    const int r = ::poll(&p, 1, std::min(100, static_cast<int>(left * 1000.0) + 1));
     if (r < 0 && errno != EINTR) fail(fmt::format("poll failed: {}", std::strerror(errno)));
     if (r <= 0) continue;
     std::uint8_t buf[512];
@@ -337,7 +446,10 @@ void PilLink::drain(double timeout_s) {
     if (p.type != static_cast<std::uint8_t>(link::MsgType::pil_duties)) continue;
     link::PilDuties d;
     const link::FrameView f{p.type, 0, static_cast<std::uint8_t>(p.payload.size()), p.payload.data()};
-    if (link::decode_message(f, d)) unclaimed_.push_back(d);
+    if (link::decode_message(f, d)) {
+      check(p.type, p.seq, link::check_fields(d));
+      unclaimed_.push_back(d);
+    }
   }
   std::erase_if(inbox_, [](const Pending& p) { return p.type == static_cast<std::uint8_t>(link::MsgType::pil_duties); });
 }
@@ -350,6 +462,7 @@ link::Ack PilLink::wait_ack(std::uint8_t type, std::uint16_t seq) {
   const link::FrameView f{static_cast<std::uint8_t>(link::MsgType::ack), seq, static_cast<std::uint8_t>(payload.size()),
                           payload.data()};
   if (!link::decode_message(f, a)) fail("malformed ack");
+  check(f.type, seq, link::check_fields(a));
   return a;
 }
 
@@ -362,6 +475,7 @@ link::HelloReply PilLink::hello() {
       const link::FrameView f{static_cast<std::uint8_t>(link::MsgType::hello_reply), 0,
                               static_cast<std::uint8_t>(payload.size()), payload.data()};
       if (!link::decode_message(f, h)) fail("malformed hello_reply");
+      check(f.type, 0, link::check_fields(h));
       return h;
     }
   }
@@ -393,7 +507,102 @@ link::PilDuties PilLink::sample(const link::PilSample& s) {
   const link::FrameView f{static_cast<std::uint8_t>(link::MsgType::pil_duties), seq,
                           static_cast<std::uint8_t>(payload.size()), payload.data()};
   if (!link::decode_message(f, d)) fail("malformed pil_duties");
+  check(f.type, seq, link::check_fields(d));
   return d;
+}
+
+std::uint64_t PilLink::next_random() {
+  // splitmix64 (Steele, Lea, Flood 2014): a small generator with a fixed seed, the same faults on every run.
+  std::uint64_t z = (rng_ += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+namespace {
+/// Sleeps for s seconds, ending early (Interrupted) on SIGINT, SIGTERM or SIGHUP.
+void interruptible_sleep(double s) {
+  const auto t0 = Clock::now();
+  while (seconds_since(t0) < s) {
+    check_interrupted();
+    std::this_thread::sleep_for(std::chrono::milliseconds(std::clamp(static_cast<int>((s - seconds_since(t0)) * 1000.0), 1, 50)));
+  }
+}
+}  // namespace
+
+bool PilLink::sample_with_faults(const link::PilSample& s, const LinkFaults& f, LinkFaultCounts& c, link::PilDuties& out) {
+  if (!rng_seeded_) {
+    rng_ = f.seed;
+    rng_seeded_ = true;
+  }
+  ++c.samples;
+  if (f.silence_every > 0 && f.silence_s > 0 && c.samples % f.silence_every == 0) {
+    ++c.silences;
+    interruptible_sleep(f.silence_s);
+  }
+  const std::uint16_t seq = seq_++;
+  std::uint8_t wire[link::kMaxWireFrame];
+  const std::size_t n = link::encode_message(s, seq, wire, sizeof wire);
+  seq_state_[seq] = 1;
+  const double r = uniform();
+  double edge = f.corrupt;
+  const auto send_now = [&](const std::uint8_t* w, std::size_t k) {
+    write_bytes(w, k);
+    ++c.frames_sent;
+  };
+  if (r < edge) {
+    // One bit of one byte between the delimiters; a flip that would make a 0x00 flips the next bit instead
+    // (a delimiter would split the frame in two: two errors for one fault).
+    ++c.corrupt;
+    const std::size_t at = 1 + static_cast<std::size_t>(next_random() % (n - 2));
+    int bit = static_cast<int>(next_random() % 8);
+    if ((wire[at] ^ (1u << bit)) == 0) bit = (bit + 1) % 8;
+    wire[at] = static_cast<std::uint8_t>(wire[at] ^ (1u << bit));
+    seq_state_[seq] = 2;
+    send_now(wire, n);
+  } else if (r < (edge += f.drop)) {
+    ++c.drop;
+    seq_state_[seq] = 2;
+  } else if (r < (edge += f.duplicate)) {
+    ++c.duplicate;
+    send_now(wire, n);
+    send_now(wire, n);
+  } else if (r < (edge += f.reorder)) {
+    // Held back: it goes out after the next sample's frame, late and out of order.
+    ++c.reorder;
+    seq_state_[seq] = 2;
+    if (!held_.empty()) {
+      send_now(held_.data(), held_.size());
+      held_.clear();
+    }
+    held_.assign(wire, wire + n);
+  } else if (r < (edge += f.delay)) {
+    ++c.delay;
+    interruptible_sleep(f.delay_s);
+    send_now(wire, n);
+  } else {
+    send_now(wire, n);
+  }
+  if (!held_.empty() && seq_state_[seq] != 2) {
+    send_now(held_.data(), held_.size());
+    held_.clear();
+  }
+  std::vector<std::uint8_t> payload;
+  const bool got = wait_frame(static_cast<std::uint8_t>(link::MsgType::pil_duties), seq, f.miss_timeout_s, payload);
+  c.answers_to_bad_frames = bad_answers_;
+  c.extra_answers = extra_answers_;
+  c.late_answers = late_answers_;
+  if (!got) {
+    if (seq_state_[seq] == 1) seq_state_[seq] = 4;
+    ++c.missed;
+    return false;
+  }
+  const link::FrameView fv{static_cast<std::uint8_t>(link::MsgType::pil_duties), seq,
+                           static_cast<std::uint8_t>(payload.size()), payload.data()};
+  if (!link::decode_message(fv, out)) fail("malformed pil_duties");
+  check(fv.type, seq, link::check_fields(out));
+  ++c.answered;
+  return true;
 }
 
 link::Counters PilLink::counters() {
@@ -405,6 +614,7 @@ link::Counters PilLink::counters() {
   const link::FrameView f{static_cast<std::uint8_t>(link::MsgType::counters), 0,
                           static_cast<std::uint8_t>(payload.size()), payload.data()};
   if (!link::decode_message(f, c)) fail("malformed counters");
+  check(f.type, 0, link::check_fields(c));
   return c;
 }
 

@@ -24,6 +24,7 @@
 #include "ismc/sim/closed_loop.hpp"
 #include "ismc/kinematics/forward_kinematics.hpp"
 #include "ismc/pil/pil.hpp"
+#include "ismc/run/parallel.hpp"
 
 namespace ismc {
 
@@ -31,8 +32,9 @@ namespace {
 
 constexpr int N = 6;
 
-[[noreturn]] void refuse(const Scenario& sc, const std::string& what) {
-  throw InputError(ErrorKind::bad_file, fmt::format("{}: processor-in-the-loop: {}", sc.source, what));
+/// Refuses the scenario at the line of `key` (Scenario::where): "file:line: key: processor-in-the-loop: what".
+[[noreturn]] void refuse(const Scenario& sc, const std::string& key, const std::string& what) {
+  throw InputError(ErrorKind::bad_file, fmt::format("{}: {}: processor-in-the-loop: {}", sc.where(key), key, what));
 }
 
 /// The calibration sent to the target: a converter of sensors.adc_bits over [range_min, range_max] per joint,
@@ -104,15 +106,51 @@ class SampleTarget {
  public:
   virtual ~SampleTarget() = default;
   virtual link::PilDuties step(const link::PilSample& s) = 0;
+  /// A soak: the last step's period got zero duty without the law having run (a missed sample, or the
+  /// firmware not running), so there is nothing to account or compare.
+  virtual bool last_zeroed() const noexcept { return false; }
 };
 
 class LinkTarget final : public SampleTarget {
  public:
-  explicit LinkTarget(PilLink& l) : link_(l) {}
-  link::PilDuties step(const link::PilSample& s) override { return link_.sample(s); }
+  /// With faults enabled (a soak), start is what recovers the firmware after its link timeout tripped.
+  LinkTarget(PilLink& l, const LinkFaults& faults, const link::Start& start, LinkFaultCounts& counts)
+      : link_(l), faults_(faults), start_(start), counts_(counts) {}
+  link::PilDuties step(const link::PilSample& s) override {
+    if (!faults_.enabled()) return link_.sample(s);
+    zeroed_ = true;
+    link::PilDuties d;
+    if (!link_.sample_with_faults(s, faults_, counts_, d)) {
+      // No answer within the miss timeout: this period gets zero duty (the plant's torque is its back-EMF
+      // only), and the firmware applied nothing from the lost frame.
+      ++counts_.zero_duty_periods;
+      return zero_running();
+    }
+    if (d.state == static_cast<std::uint8_t>(link::SafetyState::running)) {
+      zeroed_ = false;
+      return d;
+    }
+    // The firmware stopped. Its link timeout (a silence) is recovered when the link is back: rearm, start;
+    // any other fault ends the run as in an ordinary one.
+    if (d.fault != static_cast<std::uint8_t>(link::Fault::link_timeout)) return d;
+    ++counts_.zero_duty_periods;
+    if (link_.command(link::Rearm{}).result == link::Result::ok && link_.command(start_).result == link::Result::ok)
+      ++counts_.recoveries;
+    return zero_running();
+  }
+  bool last_zeroed() const noexcept override { return zeroed_; }
 
  private:
+  static link::PilDuties zero_running() {
+    link::PilDuties z;
+    z.state = static_cast<std::uint8_t>(link::SafetyState::running);
+    return z;
+  }
   PilLink& link_;
+  LinkFaults faults_;
+  link::Start start_;
+  LinkFaultCounts& counts_;
+  bool zeroed_ = false;
 };
 
 /// The firmware's per-sample pipeline on the host (pipeline/sample_pipeline.hpp, the code Firmware::step runs),
@@ -247,6 +285,16 @@ std::unique_ptr<DoubleReference> make_double_reference(const Scenario& sc, const
 /// The firmware's name of a fault code (link/safety.hpp holds the one list).
 const char* fault_name(std::uint8_t f) { return link::to_string(static_cast<link::Fault>(f)); }
 
+/// The start of a PIL run: the scenario's rate, the link timeout, the speed filter.
+link::Start start_message(const Scenario& sc, const PilOptions& o) {
+  link::Start s;
+  s.mode = link::RunMode::pil;
+  s.rate_hz = static_cast<std::uint16_t>(std::lround(1.0 / sc.period_s));
+  s.link_timeout_ms = o.link_timeout_ms;
+  s.velocity_cutoff_hz = static_cast<float>(sc.sensors.lowpass_hz);
+  return s;
+}
+
 /// Configures a target over the link for the scenario; throws InputError(firmware) on a refusal.
 void configure(PilLink& l, const Scenario& sc, const link::HelloReply& h, const drive::AdcCalibration<float, N>& cal,
                const PilOptions& o) {
@@ -268,7 +316,7 @@ void configure(PilLink& l, const Scenario& sc, const link::HelloReply& h, const 
       throw InputError(ErrorKind::bad_file,
                        fmt::format("{}: controller.type: the firmware image does not carry the law '{}' ({}); "
                                    "run it with --twin or with an image built from this source",
-                                   sc.source, to_string(sc.controller), law_info(sc.controller).name));
+                                   sc.where("controller.type"), to_string(sc.controller), law_info(sc.controller).name));
     if (a.result != link::Result::ok) refused("select_law", a);
   }
   if (const link::Ack a = l.command(link::Rearm{}); a.result != link::Result::ok) refused("rearm", a);
@@ -291,28 +339,25 @@ void configure(PilLink& l, const Scenario& sc, const link::HelloReply& h, const 
   if (const link::Ack a = l.command(sensing_message(sc)); a.result != link::Result::ok) refused("the speed estimator", a);
   // A refused value trips the firmware: rearm again before the start.
   if (const link::Ack a = l.command(link::Rearm{}); a.result != link::Result::ok) refused("rearm", a);
-  link::Start s;
-  s.mode = link::RunMode::pil;
-  s.rate_hz = static_cast<std::uint16_t>(std::lround(1.0 / sc.period_s));
-  s.link_timeout_ms = o.link_timeout_ms;
-  s.velocity_cutoff_hz = static_cast<float>(sc.sensors.lowpass_hz);
-  if (const link::Ack a = l.command(s); a.result != link::Result::ok) refused("start", a);
+  if (const link::Ack a = l.command(start_message(sc, o)); a.result != link::Result::ok) refused("start", a);
 }
 
 }  // namespace
 
 void check_pil_scenario(const Scenario& sc) {
-  if (sc.dof() != N) refuse(sc, fmt::format("the firmware drives {} joints, the plant has {}", N, sc.dof()));
+  if (sc.dof() != N)
+    refuse(sc, "plant.model", fmt::format("the firmware drives {} joints, the plant '{}' has {}", N, sc.model, sc.dof()));
   if (sc.model != "iust6r")
-    refuse(sc, fmt::format("plant.model: the firmware carries the built-in iust6r model as its nominal model, found '{}'",
-                           sc.model));
+    refuse(sc, "plant.model",
+           fmt::format("the firmware carries the built-in iust6r model as its nominal model, found '{}'", sc.model));
   if (sc.nominal_payload().mass != 0.0)
-    refuse(sc, "controller.nominal_payload: the firmware's model has no payload; use 0 (the plant may carry one)");
+    refuse(sc, "controller.nominal_payload", "the firmware's model has no payload; use 0 (the plant may carry one)");
   const double rate = 1.0 / sc.period_s;
   if (std::abs(rate - std::round(rate)) > 1e-6 * rate || rate < 1.0 || rate > 5000.0)
-    refuse(sc, fmt::format("sim.period: the firmware runs at a whole rate of 1 to 5000 Hz, found {} s", sc.period_s));
-  if (sc.sensors.delay_samples != 0) refuse(sc, "sensors.delay: the firmware has no one-sample delay");
-  if (sc.sensors.adc_bits < 1 || sc.sensors.adc_bits > 16) refuse(sc, "sensors.adc_bits: 1 to 16 for the link's u16 counts");
+    refuse(sc, "sim.period", fmt::format("the firmware runs at a whole rate of 1 to 5000 Hz, found {} s", sc.period_s));
+  if (sc.sensors.delay_samples != 0) refuse(sc, "sensors.delay_samples", "the firmware has no one-sample delay");
+  if (sc.sensors.adc_bits < 1 || sc.sensors.adc_bits > 16)
+    refuse(sc, "sensors.adc_bits", "1 to 16 for the link's u16 counts");
 }
 
 namespace {
@@ -340,9 +385,10 @@ class PilStage final : public SampleStage<N> {
     }
     link::PilDuties d;
     try {
+      check_interrupted();  // SIGINT, SIGTERM, SIGHUP: Interrupted, rethrown after the loop
       d = target_.step(m);
     } catch (...) {
-      // A lost link ends the run here and is rethrown by run_pil() after the loop.
+      // A lost link or an interrupt ends the run here and is rethrown by run_pil() after the loop.
       error_ = std::current_exception();
       StageStatus st;
       st.status = SimStatus::firmware_fault;
@@ -355,6 +401,20 @@ class PilStage final : public SampleStage<N> {
       st.status = SimStatus::firmware_fault;
       st.quantity = fault_name(d.fault);
       return st;
+    }
+    if (target_.last_zeroed()) {
+      // A soak's missed sample or stopped firmware: zero duty for this period.
+      out.u_cmd.setZero();
+      out.s.setZero();
+      out.corr.setZero();
+      out.u = drive::duty_to_torque(motor_, VecN<double, N>(VecN<double, N>::Zero()), qd);
+      for (int i = 0; i < N; ++i) {
+        const TorqueBounds<double> b = motor_bounds(plant_.link(i), qd(i));
+        out.lower(i) = b.lower;
+        out.upper(i) = b.upper;
+        if (plant_.link(i).has_motor()) out.u(i) = std::min(std::max(out.u(i), b.lower), b.upper);
+      }
+      return {};
     }
     compare_with_double(m, ref, d);
     VecN<double, N> duty;
@@ -452,10 +512,12 @@ PilResult run_pil(const Scenario& sc, const PilOptions& o, Trace* trace) {
   std::unique_ptr<PilLink> lnk;
   std::unique_ptr<SampleTarget> target;
   if (o.target == PilTarget::twin) {
+    if (o.faults.enabled())
+      throw InputError(ErrorKind::usage, "--link-faults: the twin has no link to inject faults into; use --qemu");
     res.target = "twin";
     target = make_twin(sc, cal);
   } else {
-    res.target = o.target == PilTarget::qemu ? "qemu" : "serial";
+    res.target = o.target == PilTarget::qemu ? "qemu" : o.target == PilTarget::serial ? "serial" : "stream";
     lnk = PilLink::open(o);
     const link::HelloReply h = lnk->hello();
     res.firmware.present = true;
@@ -463,11 +525,13 @@ PilResult run_pil(const Scenario& sc, const PilOptions& o, Trace* trace) {
     res.firmware.controller = std::string(h.controller, strnlen(h.controller, sizeof h.controller));
     res.firmware.cost_unit = h.cost_unit == link::CostUnit::instructions ? "instructions" : "cycles";
     configure(*lnk, sc, h, cal, o);
-    target = std::make_unique<LinkTarget>(*lnk);
+    target = std::make_unique<LinkTarget>(*lnk, o.faults, start_message(sc, o), res.link_faults);
   }
 
   const std::unique_ptr<DoubleReference> double_reference = make_double_reference(sc, cal);
-  PilStage stage(plant_model, *target, cal, sc.sensors.adc_bits, res, double_reference.get());
+  // A soak's recoveries restart the firmware's pipeline: no sample-by-sample comparison with the double one.
+  PilStage stage(plant_model, *target, cal, sc.sensors.adc_bits, res,
+                 o.faults.enabled() ? nullptr : double_reference.get());
   std::optional<TraceRecorder<N>> recorder;
   if (trace != nullptr) {
     trace->reset(N, static_cast<std::size_t>(sc.expected_samples()));
@@ -480,7 +544,9 @@ PilResult run_pil(const Scenario& sc, const PilOptions& o, Trace* trace) {
   if (stage.error()) std::rethrow_exception(stage.error());
   stage.finish();
   if (lnk) {
+    if (o.faults.enabled()) lnk->drain(2 * o.faults.miss_timeout_s);  // a soak: answers still on their way
     res.firmware.counters = lnk->counters();
+    if (o.faults.enabled()) lnk->tally_answers(res.link_faults);
     (void)lnk->command(link::Stop{});
   }
   copy_result(r, res.result);
@@ -555,6 +621,24 @@ nlohmann::json pil_summary_json(const Scenario& sc, const PilResult& r) {
                      {"output", {{"mean", f.output_mean}, {"max", f.output_max}}}};
   fw["torque_vs_double"] = tvd;
   j["firmware"] = fw;
+  if (r.link_faults.samples > 0) {
+    const LinkFaultCounts& k = r.link_faults;
+    const std::uint32_t frame_errors = c.crc_errors + c.length_errors + c.oversize;
+    j["link_faults"] = {
+        {"samples", k.samples},
+        {"frames_sent", k.frames_sent},
+        {"injected", {{"corrupt", k.corrupt}, {"drop", k.drop}, {"duplicate", k.duplicate}, {"reorder", k.reorder},
+                      {"delay", k.delay}, {"silences", k.silences}}},
+        {"caught_by_firmware", {{"frame_errors", frame_errors}, {"out_of_sequence", c.seq_dropped},
+                                {"sequence_numbers_lost", c.seq_lost}, {"link_timeouts", c.trips[2]}}},
+        {"caught_by_host", {{"missed", k.missed}, {"zero_duty_periods", k.zero_duty_periods},
+                            {"recoveries", k.recoveries}}},
+        {"answered", k.answered},
+        {"answers_to_bad_frames", k.answers_to_bad_frames},
+        {"extra_answers", k.extra_answers},
+        {"late_answers", k.late_answers},
+        {"watchdog_resets", c.trips[8]}};
+  }
   return j;
 }
 

@@ -21,7 +21,13 @@ namespace {
 std::atomic<bool> g_interrupted{false};
 static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler needs a lock-free flag");
 
-extern "C" void on_interrupt(int) { g_interrupted.store(true); }
+std::atomic<int> g_signal{SIGINT};
+static_assert(std::atomic<int>::is_always_lock_free, "the signal handler needs a lock-free signal number");
+
+extern "C" void on_interrupt(int sig) {
+  g_signal.store(sig);
+  g_interrupted.store(true);
+}
 
 /// What the threads of one run_parallel() call share.
 class Jobs {
@@ -102,6 +108,8 @@ void run_parallel(std::size_t count, int threads, const std::function<void(std::
 
 bool interrupted() noexcept { return g_interrupted.load(); }
 
+int interrupt_signal() noexcept { return g_signal.load(); }
+
 void install_interrupt_handler() noexcept {
   struct sigaction sa {};
   sa.sa_handler = on_interrupt;
@@ -109,6 +117,7 @@ void install_interrupt_handler() noexcept {
   sa.sa_flags = 0;
   ::sigaction(SIGINT, &sa, nullptr);
   ::sigaction(SIGTERM, &sa, nullptr);
+  ::sigaction(SIGHUP, &sa, nullptr);
 }
 
 void check_interrupted() {

@@ -23,11 +23,45 @@
 #include "ismc/run/run.hpp"
 #include "ismc/run/scenario.hpp"
 #include "ismc/run/trace.hpp"
+#include "ismc/link/message_check.hpp"
 #include "ismc/link/messages.hpp"
 
 namespace ismc {
 
-enum class PilTarget { qemu, serial, twin };
+/// stream: an already connected byte stream (PilOptions::stream_fd) with a target at its other end, e.g. a
+/// test's scripted firmware.
+enum class PilTarget { qemu, serial, twin, stream };
+
+/// Faults the host injects into its own pil_sample frames (a PIL soak, docs/pil.md "Soak"): each sample frame
+/// is, with these probabilities drawn from one seeded generator, corrupted (one bit of one byte between the
+/// delimiters flipped, never into a delimiter), dropped, duplicated (sent twice), reordered (held back and
+/// sent after the next sample's frame) or delayed (sent after delay_s); and every silence_every samples the
+/// host goes silent for silence_s (no frame at all). All zero: no injection, the ordinary run.
+struct LinkFaults {
+  double corrupt = 0, drop = 0, duplicate = 0, reorder = 0, delay = 0;
+  double delay_s = 0.02;     ///< a delayed frame waits this long (below miss_timeout_s: it is still answered)
+  long silence_every = 0;    ///< samples between silences (0: none)
+  double silence_s = 0.0;    ///< wall time of one silence
+  double miss_timeout_s = 0.25;  ///< a sample frame not answered within this is a missed sample
+  std::uint64_t seed = 14;
+  bool enabled() const noexcept {
+    return corrupt > 0 || drop > 0 || duplicate > 0 || reorder > 0 || delay > 0 || (silence_every > 0 && silence_s > 0);
+  }
+};
+
+/// What a soak injected and what caught it.
+struct LinkFaultCounts {
+  long samples = 0;          ///< sample frames the host made (one per sample of the run)
+  long frames_sent = 0;      ///< pil_sample frames written (duplicates and late copies included)
+  long corrupt = 0, drop = 0, duplicate = 0, reorder = 0, delay = 0, silences = 0;
+  long answered = 0;         ///< samples answered with pil_duties
+  long missed = 0;           ///< samples without an answer within miss_timeout_s: zero duty for their period
+  long zero_duty_periods = 0;  ///< periods the plant got zero duty (missed, or answered while not running)
+  long recoveries = 0;       ///< rearm + start after the firmware's link timeout tripped, acknowledged ok
+  long answers_to_bad_frames = 0;  ///< pil_duties whose seq is that of a corrupted, dropped or late frame (must be 0)
+  long extra_answers = 0;    ///< more than one pil_duties for one seq (a duplicate acted upon; must be 0)
+  long late_answers = 0;     ///< answers to intact frames that came after the miss timeout (a slow host or target)
+};
 
 struct PilOptions {
   PilTarget target = PilTarget::qemu;
@@ -35,12 +69,15 @@ struct PilOptions {
   std::string qemu = "qemu-system-arm";  ///< qemu: the emulator
   std::string serial;                  ///< serial: the device, e.g. /dev/ttyUSB0
   int baud = 115200;                   ///< serial: the firmware's UART0 rate
+  int stream_fd = -1;                  ///< stream: the connected descriptor (the link closes it)
   double connect_timeout_s = 20.0;     ///< until the emulator's socket accepts / the first hello answers
   double exchange_timeout_s = 5.0;     ///< one request to its answer (the first one gets 3 tries)
   /// The firmware's link timeout while running, in the target's ms. Under QEMU emulated time runs 2 to 5 times
   /// faster than the wall clock while the firmware waits for the host (docs/pil.md), so 30 s there is a pause
   /// of 6 to 15 s of the host.
   std::uint16_t link_timeout_ms = 30000;
+  /// A soak: faults injected into the host's sample frames (qemu, serial, stream targets; the twin has no wire).
+  LinkFaults faults;
 };
 
 /// The image `ismc pil --qemu` uses by default: $ISMC_FIRMWARE_ELF, else ../firmware/ismc-mps2.elf beside the
@@ -72,6 +109,15 @@ class PilLink {
   }
   /// One PIL sample and its pil_duties (matched by sequence number).
   link::PilDuties sample(const link::PilSample& s);
+  /// One PIL sample through the fault injector (LinkFaults): false if it went unanswered within the miss
+  /// timeout (the period then gets zero duty); counts what it injected and saw in `counts`.
+  bool sample_with_faults(const link::PilSample& s, const LinkFaults& f, LinkFaultCounts& counts, link::PilDuties& out);
+  /// The answers a soak saw so far to bad frames, extra and late ones (into counts).
+  void tally_answers(LinkFaultCounts& counts) const noexcept {
+    counts.answers_to_bad_frames = bad_answers_;
+    counts.extra_answers = extra_answers_;
+    counts.late_answers = late_answers_;
+  }
   link::Counters counters();
   /// Bytes as they are (fault tests: corrupt frames, garbage).
   void write_bytes(const std::uint8_t* data, std::size_t n);
@@ -99,6 +145,9 @@ class PilLink {
   bool wait_frame(std::uint8_t type, int seq, double timeout_s, std::vector<std::uint8_t>& out);
   void dispatch(const link::FrameView& f);
   [[noreturn]] void fail(const std::string& what) const;
+  /// Refuses a decoded message with a field outside the protocol (link/message_check.hpp), naming the
+  /// message, its sequence number, the field, the joint and the value.
+  void check(std::uint8_t type, std::uint16_t seq, const link::FieldError& e) const;
 
   std::string what_;
   double exchange_timeout_s_;
@@ -112,6 +161,17 @@ class PilLink {
   std::vector<Pending> inbox_;
   std::vector<link::FaultReport> faults_;
   std::vector<link::PilDuties> unclaimed_;
+  // The soak's injector state: its generator, a frame held back for reordering, the seqs of frames that must
+  // never be answered, and the answers seen per seq.
+  std::uint64_t rng_ = 0;
+  bool rng_seeded_ = false;
+  std::vector<std::uint8_t> held_;
+  /// Per sequence number (reset when the number is used again): 0 not a sample, 1 sent intact, 2 corrupted,
+  /// dropped or late (never to be answered), 3 answered, 4 intact but not answered within the miss timeout.
+  std::vector<std::uint8_t> seq_state_ = std::vector<std::uint8_t>(65536, 0);
+  long bad_answers_ = 0, extra_answers_ = 0, late_answers_ = 0;
+  std::uint64_t next_random();
+  double uniform() { return static_cast<double>(next_random() >> 11) * 0x1.0p-53; }
 };
 
 /// The firmware's side of a run, as reported over the link.
@@ -138,6 +198,7 @@ struct PilTorqueVsDouble {
 };
 
 struct PilResult {
+  LinkFaultCounts link_faults;      ///< a soak's counts (PilOptions::faults enabled)
   ScenarioResult result;            ///< status "ok", a simulator status, or "firmware_fault" / "link_error"
   std::string fault;                ///< the firmware's fault name when it stopped the run
   PilFirmwareReport firmware;

@@ -28,9 +28,12 @@ using ParallelProgress = std::function<void(std::size_t done, std::size_t total,
 void run_parallel(std::size_t count, int threads, const std::function<void(std::size_t index, int worker)>& body,
                   const ParallelProgress& progress = {});
 
-/// Set by the SIGINT/SIGTERM handler of install_interrupt_handler(); checked between jobs.
+/// Set by the SIGINT/SIGTERM/SIGHUP handler of install_interrupt_handler(); checked between jobs.
 bool interrupted() noexcept;
-/// Installs handlers for SIGINT and SIGTERM that only set the flag (async-signal-safe).
+/// The signal that set interrupted() (SIGINT if none did).
+int interrupt_signal() noexcept;
+/// Installs handlers for SIGINT, SIGTERM and SIGHUP that only set the flag and note the signal
+/// (async-signal-safe).
 void install_interrupt_handler() noexcept;
 /// Thrown between jobs once interrupted() is set.
 struct Interrupted : std::exception {

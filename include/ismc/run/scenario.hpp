@@ -8,6 +8,7 @@
 /// reads one from a file, run/run.hpp runs it.
 
 #include <array>
+#include <map>
 #include <string>
 #include <variant>
 #include <vector>
@@ -126,6 +127,15 @@ struct Scenario {
   // output
   std::string output_dir;     ///< output.dir, empty if not given
   bool trajectory_csv = true; ///< output.trajectory_csv
+
+  /// Where each dotted key that was read is given ("file:line", "--set key=value"), or for an absent key the
+  /// line of the nearest section that is: for refusals after loading (the processor-in-the-loop checks).
+  std::map<std::string, std::string> key_where;
+  /// key_where of a dotted key, else the file.
+  std::string where(const std::string& key) const {
+    const auto it = key_where.find(key);
+    return it != key_where.end() ? it->second : source;
+  }
 
   int dof() const noexcept { return robot.dof(); }
   /// The payload the controller's model assumes.
