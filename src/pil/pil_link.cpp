@@ -567,15 +567,14 @@ bool PilLink::sample_with_faults(const link::PilSample& s, const LinkFaults& f, 
     ++c.duplicate;
     send_now(wire, n);
     send_now(wire, n);
-  } else if (r < (edge += f.reorder)) {
-    // Held back: it goes out after the next sample's frame, late and out of order.
+  } else if (r < (edge += f.reorder) && held_.empty()) {
+    // Held back: it goes out after the next intact sample frame, late and out of order. (One at a time: while
+    // a frame is held, a frame drawn for reordering goes out intact, so the late one always follows a newer.)
     ++c.reorder;
     seq_state_[seq] = 2;
-    if (!held_.empty()) {
-      send_now(held_.data(), held_.size());
-      held_.clear();
-    }
     held_.assign(wire, wire + n);
+  } else if (r < edge) {
+    send_now(wire, n);
   } else if (r < (edge += f.delay)) {
     ++c.delay;
     interruptible_sleep(f.delay_s);

@@ -67,7 +67,7 @@ class ScriptedFirmware {
             HelloReply h;
             h.board = 1;
             h.cost_unit = CostUnit::instructions;
-            detail::set_name(h.controller, sizeof h.controller, "ismc");
+            link::detail::set_name(h.controller, sizeof h.controller, "ismc");
             h.law = static_cast<std::uint8_t>(ControllerType::ismc);
             reply(h, out_seq++);
             break;
@@ -187,7 +187,7 @@ TEST(PilHostChecks, AckHelloAndFaultReportFieldsAreChecked) {
   a.joint = 6;
   EXPECT_STREQ(check_fields(a).field, "joint");
   HelloReply h;
-  detail::set_name(h.controller, sizeof h.controller, "ismc");
+  link::detail::set_name(h.controller, sizeof h.controller, "ismc");
   EXPECT_FALSE(check_fields(h));
   h.controller[2] = '\x01';
   EXPECT_STREQ(check_fields(h).field, "controller");

@@ -35,7 +35,7 @@ enum class PilTarget { qemu, serial, twin, stream };
 /// Faults the host injects into its own pil_sample frames (a PIL soak, docs/pil.md "Soak"): each sample frame
 /// is, with these probabilities drawn from one seeded generator, corrupted (one bit of one byte between the
 /// delimiters flipped, never into a delimiter), dropped, duplicated (sent twice), reordered (held back and
-/// sent after the next sample's frame) or delayed (sent after delay_s); and every silence_every samples the
+/// sent after the next intact sample frame; one held at a time) or delayed (sent after delay_s); and every silence_every samples the
 /// host goes silent for silence_s (no frame at all). All zero: no injection, the ordinary run.
 struct LinkFaults {
   double corrupt = 0, drop = 0, duplicate = 0, reorder = 0, delay = 0;
