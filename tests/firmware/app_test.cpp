@@ -13,7 +13,18 @@
 #include <memory>
 #include <vector>
 
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <string>
+#include <thread>
+
 #include "../../firmware/app/app.hpp"
+#include "ismc/io/scenario.hpp"
+#include "ismc/pil/pil.hpp"
+#include "pil_soak_checks.hpp"
 #include "ismc/control/ismc.hpp"
 #include "ismc/drive/motor_duty.hpp"
 
@@ -452,6 +463,76 @@ TEST(FirmwareApp, InvalidSensingIsRefusedAndTrips) {
     ASSERT_TRUE(Host::find(out, f)) << which;
     EXPECT_EQ(f.fault, static_cast<std::uint8_t>(Fault::parameter_refused)) << which;
   }
+}
+
+// --- a PIL soak against the firmware's own code on the host (docs/pil.md, "Soak") ----------------------------
+// The application on the fake board behind a socket pair, its clock the host's steady clock: `ismc pil`'s
+// host end (run_pil, PilTarget::stream) drives it with faults injected into its sample frames. The same
+// invariants as the QEMU soak (tests/support/pil_soak_checks.hpp), in a fraction of the time.
+
+/// Serves the application on fd until the other end closes: bytes in, one main-loop pass, bytes out; the
+/// board's microseconds follow the steady clock.
+void serve_firmware(int fd, App& app) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::uint8_t buf[512];
+  for (;;) {
+    pollfd p{fd, POLLIN, 0};
+    if (::poll(&p, 1, 1) > 0) {
+      const ssize_t n = ::read(fd, buf, sizeof buf);
+      if (n <= 0) return;
+      g_board.rx.insert(g_board.rx.end(), buf, buf + n);
+    }
+    g_board.us = static_cast<std::uint32_t>(
+        std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - t0).count());
+    app.poll();
+    std::size_t done = 0;
+    while (done < g_board.tx.size()) {
+      const ssize_t w = ::write(fd, g_board.tx.data() + done, g_board.tx.size() - done);
+      if (w <= 0) return;
+      done += static_cast<std::size_t>(w);
+    }
+    g_board.tx.clear();
+  }
+}
+
+TEST(FirmwareSoak, TheHostBuiltFirmwareCatchesEveryInjectedFaultAndRecoversFromSilence) {
+  g_board = FakeBoard{};
+  const Model<float, 6> model{model_params()};
+  App app(model, default_params(), default_calibration(model));
+  app.boot();
+  int sv[2];
+  ASSERT_EQ(::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv), 0);
+  std::thread board([&] { serve_firmware(sv[1], app); });
+  // $ISMC_SOAK_SECONDS: a long soak of that many simulated seconds at a fifth of the rates (docs/pil.md).
+  const char* long_soak = std::getenv("ISMC_SOAK_SECONDS");
+  const std::string duration = long_soak != nullptr ? long_soak : "1";
+  const double rate = long_soak != nullptr ? 0.006 : 0.03;
+  const Scenario sc =
+      load_scenario(std::string(ISMC_SOURCE_DIR) + "/examples/iust6r_track.yaml", {"sim.duration=" + duration});
+  PilOptions o;
+  o.target = PilTarget::stream;
+  o.stream_fd = sv[0];
+  o.link_timeout_ms = 200;  // the board's clock is the wall clock: 0.3 s of silence exceeds it, a miss does not
+  o.faults.corrupt = o.faults.drop = o.faults.duplicate = o.faults.reorder = o.faults.delay = rate;
+  o.faults.delay_s = 0.005;
+  o.faults.miss_timeout_s = 0.02;
+  o.faults.silence_every = long_soak != nullptr ? 60000 : 300;
+  o.faults.silence_s = 0.3;
+  o.faults.seed = 14;
+  PilResult r;
+  try {
+    r = run_pil(sc, o);
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << e.what();
+  }
+  board.join();
+  ::close(sv[1]);
+  EXPECT_TRUE(r.result.ok) << r.result.status << " " << r.fault;
+  ismc::testing_support::print_soak("host-built firmware soak", r.link_faults, r.firmware.counters);
+  ismc::testing_support::expect_soak_invariants(r.link_faults, r.firmware.counters, sc.expected_samples());
+  // Every silence (0.3 s of wall time against 0.2 s) tripped the link timeout: with the board on the wall
+  // clock, a run of misses (at most a few times 0.02 s) cannot.
+  EXPECT_EQ(static_cast<long>(r.firmware.counters.trips[static_cast<int>(Fault::link_timeout)]), r.link_faults.silences);
 }
 
 }  // namespace

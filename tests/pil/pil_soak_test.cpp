@@ -49,6 +49,7 @@ TEST(PilSoak, QemuCatchesEveryInjectedFaultAndRecoversFromSilence) {
   o.faults.seed = 14;
   const PilResult r = run_pil(sc, o);
   EXPECT_TRUE(r.result.ok) << r.result.status << " " << r.fault;
+  testing_support::print_soak("QEMU soak", r.link_faults, r.firmware.counters);
   testing_support::expect_soak_invariants(r.link_faults, r.firmware.counters, sc.expected_samples());
 }
 

@@ -7,10 +7,24 @@
 // trip is recovered once.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "ismc/link/messages.hpp"
 #include "ismc/pil/pil.hpp"
 
 namespace ismc::testing_support {
+
+/// The counts on one line (the docs' table rows come from these).
+inline void print_soak(const char* what, const LinkFaultCounts& k, const link::Counters& c) {
+  std::printf("%s: samples %ld, frames sent %ld; injected: corrupt %ld, drop %ld, duplicate %ld, reorder %ld, "
+              "delay %ld, silences %ld; firmware: frame errors %u, out of sequence %u, seq lost %u, link timeouts %u, "
+              "watchdog %u; host: missed %ld (late answers %ld), zero-duty periods %ld, recoveries %ld, answers to bad "
+              "frames %ld, extra answers %ld\n",
+              what, k.samples, k.frames_sent, k.corrupt, k.drop, k.duplicate, k.reorder, k.delay, k.silences,
+              c.crc_errors + c.length_errors + c.oversize, c.seq_dropped, c.seq_lost,
+              c.trips[static_cast<int>(link::Fault::link_timeout)], c.trips[static_cast<int>(link::Fault::watchdog_reset)],
+              k.missed, k.late_answers, k.zero_duty_periods, k.recoveries, k.answers_to_bad_frames, k.extra_answers);
+}
 
 inline void expect_soak_invariants(const LinkFaultCounts& k, const link::Counters& c, long expected_samples) {
   EXPECT_EQ(k.samples, expected_samples);
