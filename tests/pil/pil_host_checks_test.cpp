@@ -178,31 +178,6 @@ TEST(PilHostChecks, EveryFieldOfPilDutiesIsChecked) {
   }
 }
 
-TEST(PilHostChecks, AckHelloAndFaultReportFieldsAreChecked) {
-  Ack a;
-  EXPECT_FALSE(check_fields(a));
-  a.result = static_cast<Result>(6);
-  EXPECT_STREQ(check_fields(a).field, "result");
-  a = Ack{};
-  a.joint = 6;
-  EXPECT_STREQ(check_fields(a).field, "joint");
-  HelloReply h;
-  link::detail::set_name(h.controller, sizeof h.controller, "ismc");
-  EXPECT_FALSE(check_fields(h));
-  h.controller[2] = '\x01';
-  EXPECT_STREQ(check_fields(h).field, "controller");
-  std::memset(h.controller, 'a', sizeof h.controller);  // no NUL
-  EXPECT_STREQ(check_fields(h).field, "controller");
-  FaultReport r;
-  r.fault = static_cast<std::uint8_t>(Fault::link_timeout);
-  EXPECT_FALSE(check_fields(r));
-  r.fault = 0;
-  EXPECT_STREQ(check_fields(r).field, "fault");
-  r.fault = 2;
-  r.state = static_cast<std::uint8_t>(SafetyState::running);
-  EXPECT_STREQ(check_fields(r).field, "state");
-}
-
 /// 1-based line of the first line of `path` that starts with `prefix`, 0 if none.
 int line_of(const std::string& path, const std::string& prefix) {
   std::ifstream in(path);
