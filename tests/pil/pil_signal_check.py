@@ -2,14 +2,16 @@
 """`ismc pil --qemu` under SIGINT, SIGTERM, SIGHUP and SIGKILL at seeded random moments (docs/pil.md, "Signals").
 
 Each case starts the 6R tracking run in QEMU with a private TMPDIR, sends the signal after a delay drawn from
-a fixed seed (from the emulator's start-up to well inside the run), and checks:
+a fixed seed (0 to 2.5 s: from the emulator's start-up to well inside the run; and 0 to 0.3 s for two early
+rounds of SIGTERM and SIGKILL, into the start-up), and checks:
   - the program ends as the signal would (killed by it), within a bound that only catches a hang;
   - no process it started survives: every process whose command line names the private TMPDIR (QEMU's
     socket path lies in it) is gone;
   - no output file was written (trajectory.csv, summary.json);
   - SIGINT, SIGTERM, SIGHUP: the private TMPDIR is empty (the emulator's folder removed).
 SIGKILL cannot be handled: a folder it leaves (only while the emulator starts) is removed by the next start,
-which the last step checks: one short complete run in the same TMPDIR, after which the TMPDIR is empty.
+which the last step checks: one short complete run in the same TMPDIR, with a folder named for an ended
+process (removed) and one named for this running script (kept) planted before it.
 Exit 77 (skipped) without qemu-system-arm; the image must exist when QEMU does.
 """
 import argparse
@@ -58,11 +60,13 @@ def main():
     failures = []
     killed_leftover = 0
     try:
-        cases = [(sig, r) for r in range(a.rounds) for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP, signal.SIGKILL)]
-        for sig, r in cases:
+        cases = [(sig, r, 2.5) for r in range(a.rounds) for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP, signal.SIGKILL)]
+        # Early ones too, into the emulator's start-up (while its folder exists).
+        cases += [(sig, a.rounds + r, 0.3) for r in range(2) for sig in (signal.SIGTERM, signal.SIGKILL)]
+        for sig, r, latest in cases:
             name = f"{sig.name}_{r}"
             out = os.path.join(work, name)
-            delay = rng.uniform(0.0, 2.5)
+            delay = rng.uniform(0.0, latest)
             p = subprocess.Popen([a.ismc, "pil", scenario, "--qemu", "--set", "sim.duration=3", "--out", out],
                                  env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
             time.sleep(delay)
@@ -101,15 +105,23 @@ def main():
                 killed_leftover += len(left)
             print(f"{name}: signal after {delay:.3f} s, ended after {stopped:.3f} s, exit {p.returncode}, "
                   f"survivors {len(survivors)}, TMPDIR entries {len(left)}")
-        # The next start removes what a SIGKILL left; the run itself leaves nothing.
+        # The next start removes what a SIGKILL left: here also a folder named for a process that has ended
+        # (as a SIGKILL in the emulator's start-up leaves one), and keeps one of a process that still runs.
+        gone = subprocess.Popen(["true"])
+        gone.wait()
+        os.mkdir(os.path.join(tmp, f"ismc-pil-{gone.pid}-Stale1"))
+        alive = os.path.join(tmp, f"ismc-pil-{os.getpid()}-Alive1")
+        os.mkdir(alive)
         done = subprocess.run([a.ismc, "pil", scenario, "--qemu", "--set", "sim.duration=0.01", "--out",
                                os.path.join(work, "after")], env=env, stdout=subprocess.DEVNULL,
                               stderr=subprocess.PIPE, timeout=120)
         if done.returncode != 0:
             failures.append(f"the run after the signals: exit {done.returncode}: {done.stderr.decode()[-400:]}")
         left = os.listdir(tmp)
-        if left:
-            failures.append(f"after the next start TMPDIR still holds {left}")
+        if left != [os.path.basename(alive)]:
+            failures.append(f"after the next start TMPDIR holds {left}, expected only {os.path.basename(alive)}")
+        os.rmdir(alive)
+        left = os.listdir(tmp)
         print(f"SIGKILL left {killed_leftover} folder(s); after the next start TMPDIR holds {len(left)}")
     finally:
         shutil.rmtree(work, ignore_errors=True)
