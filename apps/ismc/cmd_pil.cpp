@@ -125,6 +125,8 @@ void run(const PilArgs& a) {
   j["output"]["trajectory_csv"] = csv.empty() ? nlohmann::json(nullptr) : nlohmann::json(csv);
   write_file_atomic(summary, j.dump(2) + "\n");
   print_json(j);
+  // A signal while the outputs were being written: they are whole (write_file_atomic); end as the signal would.
+  if (interrupted()) end_interrupted("interrupted after the outputs were written", interrupt_signal());
   if (r.result.status == "firmware_fault")
     throw InputError(ErrorKind::firmware, fmt::format("{}: the firmware stopped the run at t = {} s with fault {} "
                                                       "(summary.json has the metrics up to there)",
