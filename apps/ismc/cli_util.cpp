@@ -29,10 +29,10 @@ CLI::Validator non_empty(const std::string& what) {
       "", "NON_EMPTY");
 }
 
-void end_interrupted(const std::string& message) {
+void end_interrupted(const std::string& message, int sig) {
   std::fprintf(stderr, "\nismc: %s\n", message.c_str());
   std::fflush(stderr);
-  const int sig = interrupt_signal() != 0 ? interrupt_signal() : SIGINT;
+  if (sig == 0) sig = interrupt_signal() != 0 ? interrupt_signal() : SIGINT;
   ::signal(sig, SIG_DFL);
   ::raise(sig);
   throw InputError(ErrorKind::output, "interrupted");

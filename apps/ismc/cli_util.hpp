@@ -1,5 +1,6 @@
 #pragma once
 // Helpers shared by the subcommands: parsing vectors from the command line, printing JSON.
+#include <csignal>
 #include <functional>
 
 #include <CLI/CLI.hpp>
@@ -28,9 +29,10 @@ nlohmann::json to_json_vector(const Eigen::VectorXd& v);
 /// --criterion: nullopt for an empty text, else ptp or tracking; refuses anything else (InputError(usage)).
 std::optional<DlccCriterion> criterion_option(const std::string& text);
 
-/// After Interrupted (run/interrupt.hpp): prints message on stderr, then ends the process as the signal would
-/// have (the shell sees 128 + the signal). The commands' outputs are whole or absent by then.
-[[noreturn]] void end_interrupted(const std::string& message);
+/// After Interrupted (run/interrupt.hpp): prints message on stderr, then ends the process as signal `sig` would
+/// have (the shell sees 128 + sig; 0: the signal that arrived, else SIGINT). The commands' outputs are whole or
+/// absent by then.
+[[noreturn]] void end_interrupted(const std::string& message, int sig = 0);
 
 /// Runs body with the MPI job of this process (campaign/sweep.hpp: rank 0 of 1 without a launcher). Under MPI
 /// with several ranks an error on one rank ends the whole job with its exit code, so that the other ranks do
