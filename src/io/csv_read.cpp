@@ -2,7 +2,9 @@
 #include "ismc/io/csv_read.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <system_error>
 
 #include <fmt/format.h>
 
@@ -26,6 +28,13 @@ bool CsvData::has(std::string_view name) const noexcept {
 }
 
 CsvData read_numeric_csv(const fs::path& path) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (fs::exists(st) && !fs::is_regular_file(st))
+    throw InputError(ErrorKind::bad_file, fmt::format("{}: cannot read the CSV file: not a regular file", path.string()));
+  if (const std::uintmax_t size = fs::file_size(path, ec); !ec && size > kMaxCsvBytes)
+    throw InputError(ErrorKind::bad_file, fmt::format("{}: cannot read the CSV file: expected at most {} bytes, found {}",
+                                                      path.string(), kMaxCsvBytes, size));
   const std::string text = read_bytes(path);
   CsvData d;
   std::size_t pos = 0;

@@ -137,7 +137,12 @@ void parse_overrides(const std::vector<std::string>& texts, Registry& reg) {
                                                      "plant.payload.mass=0.5), found '{}'",
                                                      text, text));
     const std::string source = "--set " + text;
-    const Field parsed = yaml::parse(text.substr(eq + 1), source);
+    const std::string value = text.substr(eq + 1);
+    if (value.find_first_not_of(" \t") == std::string::npos)
+      throw InputError(ErrorKind::usage, fmt::format("--set {}: expected a value after '=' (null or ~ for an empty "
+                                                     "one), found none",
+                                                     text));
+    const Field parsed = yaml::parse(value, source);
     reg.overrides.insert_or_assign(
         key, Override{text, Field(parsed.node(), std::make_shared<const std::string>(source), key, 0), false});
   }

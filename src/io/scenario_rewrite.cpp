@@ -22,6 +22,9 @@ void apply_override(YAML::Node root, const std::string& text) {
   if (eq == std::string::npos || eq == 0)
     throw InputError(ErrorKind::usage, fmt::format("--set {}: expected key=value with a dotted key, found '{}'", text, text));
   const std::string key = text.substr(0, eq);
+  if (text.find_first_not_of(" \t", eq + 1) == std::string::npos)
+    throw InputError(ErrorKind::usage,
+                     fmt::format("--set {}: expected a value after '=' (null or ~ for an empty one), found none", text));
   const YAML::Node value = yaml::parse(text.substr(eq + 1), "--set " + text).node();
   YAML::Node cur;
   cur.reset(root);

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include "ismc/core/errors.hpp"
 #include "ismc/io/yaml_util.hpp"
 
 namespace ismc {
@@ -222,6 +223,16 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& source, c
       const std::size_t eq = o.find('=');
       if (eq == std::string::npos || eq == 0) e.fail("an override key=value", fmt::format("'{}'", o));
       check_key(e, o.substr(0, eq));
+      // The value as the scenario reader will parse it, so that a bad one is refused here, at its line, and
+      // not by every run.
+      const std::string value = o.substr(eq + 1);
+      if (value.find_first_not_of(" \t") == std::string::npos)
+        e.fail("an override key=value with a value (null or ~ for an empty one)", fmt::format("'{}'", o));
+      try {
+        (void)yaml::parse(value, "--set " + o);
+      } catch (const InputError& err) {
+        e.fail("an override key=value whose value is YAML", fmt::format("'{}' ({})", o, err.what()));
+      }
       s.fixed.push_back(o);
     }
   }

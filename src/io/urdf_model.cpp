@@ -36,8 +36,6 @@ using V3 = Vec3<double>;
 using M3 = Mat3<double>;
 using P3 = Pose<double>;
 
-constexpr double kPi = 3.14159265358979323846;
-
 [[noreturn]] void fail(const std::string& source, int line, const std::string& what) {
   throw InputError(ErrorKind::bad_file, fmt::format("{}:{}: {}", source, line, what));
 }
@@ -73,6 +71,61 @@ double required_number(const std::string& src, const TiXmlElement* e, const char
 
 /// Reads the element tree once: names and lines, the checks that need a line (and that urdfdom either does not
 /// make or reports without one), and the drive data urdfdom does not read (<transmission>).
+/// Deepest element nesting read: a URDF nests 4 deep (robot, link, inertial, mass).
+constexpr int kMaxXmlDepth = 100;
+
+/// Refuses elements nested deeper than kMaxXmlDepth, at the line of the first that is, before TinyXML reads
+/// the text: it parses each element by a recursive call, and a nest of some 10^4 overflows the stack. A
+/// scan of the markup that skips comments, CDATA, declarations and quoted attribute values.
+void check_xml_depth(const std::string& text, const std::string& src) {
+  int line = 1, depth = 0;
+  std::size_t i = 0;
+  const auto skip_past = [&](std::string_view end) {
+    const std::size_t e = text.find(end, i);
+    const std::size_t stop = e == std::string::npos ? text.size() : e + end.size();
+    line += static_cast<int>(std::count(text.begin() + static_cast<std::ptrdiff_t>(i),
+                                        text.begin() + static_cast<std::ptrdiff_t>(stop), '\n'));
+    i = stop;
+  };
+  while (i < text.size()) {
+    const char c = text[i];
+    if (c != '<') {
+      line += c == '\n';
+      ++i;
+      continue;
+    }
+    if (text.compare(i, 4, "<!--") == 0) {
+      skip_past("-->");
+    } else if (text.compare(i, 9, "<![CDATA[") == 0) {
+      skip_past("]]>");
+    } else if (text.compare(i, 2, "<?") == 0 || text.compare(i, 2, "<!") == 0) {
+      skip_past(">");
+    } else if (text.compare(i, 2, "</") == 0) {
+      --depth;
+      skip_past(">");
+    } else {
+      const int at = line;
+      char quote = 0;
+      std::size_t j = i + 1;
+      for (; j < text.size(); ++j) {
+        const char d = text[j];
+        line += d == '\n';
+        if (quote != 0) {
+          if (d == quote) quote = 0;
+        } else if (d == '"' || d == '\'') {
+          quote = d;
+        } else if (d == '>') {
+          break;
+        }
+      }
+      const bool empty_element = j < text.size() && text[j - 1] == '/';
+      if (!empty_element && ++depth > kMaxXmlDepth)
+        fail(src, at, fmt::format("expected XML elements nested at most {} deep, found one deeper", kMaxXmlDepth));
+      i = j + 1;
+    }
+  }
+}
+
 XmlIndex index_and_check(const TiXmlDocument& doc, const std::string& src) {
   XmlIndex ix;
   const TiXmlElement* robot = doc.RootElement();
@@ -253,6 +306,8 @@ bool is_urdf_path(const std::string& path) {
 }
 
 UrdfModel parse_urdf(const std::string& text, const std::string& src, const UrdfOptions& opt) {
+  yaml::check_utf8(text, src);  // names and notes end up in JSON, which holds only UTF-8
+  check_xml_depth(text, src);
   TiXmlDocument doc;
   doc.Parse(text.c_str());
   if (doc.Error()) fail(src, std::max(doc.ErrorRow(), 1), fmt::format("XML error: {}", doc.ErrorDesc()));

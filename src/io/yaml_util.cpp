@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +13,7 @@
 #include <system_error>
 
 #include <fmt/format.h>
+#include <yaml-cpp/eventhandler.h>
 
 #include "ismc/core/errors.hpp"
 
@@ -69,40 +71,159 @@ std::string join(std::initializer_list<std::string_view> items) {
 
 // ---- documents ------------------------------------------------------------------------------------------
 
+namespace {
+
+[[noreturn]] void refuse_syntax(const std::string& source, const YAML::Mark& mark, std::string_view what,
+                                std::string_view detail = "") {
+  const int line = mark.is_null() ? 0 : mark.line + 1;
+  const std::string where = line > 0 ? fmt::format("{}:{}", source, line) : source;
+  const std::string col = mark.is_null() ? std::string() : fmt::format(" at column {}", mark.column + 1);
+  throw InputError(ErrorKind::bad_file,
+                   fmt::format("{}: document: expected valid YAML or JSON, found {}{}{}", where, what, col, detail));
+}
+
+/// Raised by the event pass when a document holds more than kMaxNodes nodes.
+struct TooManyNodes {
+  YAML::Mark mark;
+};
+
+/// The event pass of parse(): counts the documents (at most 3 are asked for), notes where each starts and
+/// counts the nodes, without building any. yaml-cpp 0.7 never consumes a ',' where a document or a value
+/// would start ("," or "[a] ,"): its parser then hands out the same empty document again and again from the
+/// same place (LoadAll loops and grows without bound), which this pass sees as two documents starting at the
+/// same byte.
+class DocumentScan : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> starts;  ///< where each document starts (its --- or its first token)
+  std::vector<YAML::Mark> roots;   ///< where each document's root node is
+
+  void OnDocumentStart(const YAML::Mark& m) override { starts.push_back(m); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& m, YAML::anchor_t) override { count(m); }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { count(m); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t, const std::string&) override { count(m); }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    count(m);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    count(m);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void count(const YAML::Mark& m) {
+    if (roots.size() < starts.size()) roots.push_back(m);
+    if (++nodes_ > kMaxNodes) throw TooManyNodes{m};
+  }
+  std::size_t nodes_ = 0;
+};
+
+}  // namespace
+
+void check_utf8(std::string_view text, const std::string& source) {
+  std::size_t i = 0;
+  int line = 1;
+  std::size_t line_start = 0;
+  while (i < text.size()) {
+    const auto b = static_cast<unsigned char>(text[i]);
+    if (b < 0x80) {
+      if (b == '\n') {
+        ++line;
+        line_start = i + 1;
+      }
+      ++i;
+      continue;
+    }
+    // RFC 3629: the shortest form only, no surrogates (U+D800..U+DFFF), nothing above U+10FFFF.
+    std::size_t n = 0;
+    unsigned lo = 0x80, hi = 0xBF;
+    if (b >= 0xC2 && b <= 0xDF) n = 1;
+    else if (b == 0xE0) n = 2, lo = 0xA0;
+    else if (b == 0xED) n = 2, hi = 0x9F;
+    else if (b >= 0xE1 && b <= 0xEF) n = 2;
+    else if (b == 0xF0) n = 3, lo = 0x90;
+    else if (b >= 0xF1 && b <= 0xF3) n = 3;
+    else if (b == 0xF4) n = 3, hi = 0x8F;
+    bool good = n > 0;
+    for (std::size_t k = 1; good && k <= n; ++k) {
+      if (i + k >= text.size()) {
+        good = false;
+        break;
+      }
+      const auto c = static_cast<unsigned char>(text[i + k]);
+      good = k == 1 ? (c >= lo && c <= hi) : (c >= 0x80 && c <= 0xBF);
+    }
+    if (!good)
+      throw InputError(ErrorKind::bad_file,
+                       fmt::format("{}:{}: document: expected UTF-8 text, found the byte 0x{:02x} at column {}",
+                                   source, line, b, i - line_start + 1));
+    i += n + 1;
+  }
+}
+
 Field parse(const std::string& text, const std::string& source) {
   auto src = std::make_shared<const std::string>(source);
-  std::vector<YAML::Node> docs;
+  check_utf8(text, source);
+  YAML::Node root;
   try {
-    docs = YAML::LoadAll(text);
+    DocumentScan scan;
+    {
+      std::istringstream in(text);
+      YAML::Parser parser(in);
+      while (scan.starts.size() < 3 && parser.HandleNextDocument(scan)) {
+        const std::size_t n = scan.starts.size();
+        if (n >= 2 && scan.starts[n - 1].pos == scan.starts[n - 2].pos) {
+          const YAML::Mark at = scan.starts[n - 1];
+          const std::size_t pos = static_cast<std::size_t>(at.pos);
+          const std::string token = pos < text.size() ? fmt::format("'{}'", text[pos]) : std::string("a token");
+          refuse_syntax(source, at, token + " where a document or a value was expected");
+        }
+      }
+    }
+    if (scan.starts.size() > 1) {
+      const YAML::Mark& at = scan.roots.size() > 1 ? scan.roots[1] : scan.starts[1];
+      const Field second(YAML::Node(), src, "", at.line + 1);
+      second.fail("one document", "more than one document (separated by ---)");
+    }
+    if (!scan.starts.empty()) root = YAML::Load(text);
+  } catch (const TooManyNodes& e) {
+    refuse_syntax(source, e.mark, fmt::format("more than {} nodes (values, lists and mappings) by this line", kMaxNodes));
   } catch (const YAML::Exception& e) {
-    const int line = e.mark.is_null() ? 0 : e.mark.line + 1;
-    const std::string where = line > 0 ? fmt::format("{}:{}", source, line) : source;
-    const std::string col = e.mark.is_null() ? std::string() : fmt::format(" at column {}", e.mark.column + 1);
-    throw InputError(ErrorKind::bad_file, fmt::format("{}: document: expected valid YAML or JSON, found a syntax "
-                                                      "error{}: {}",
-                                                      where, col, e.msg));
+    refuse_syntax(source, e.mark, "a syntax error", ": " + e.msg);
   }
-  if (docs.size() > 1) {
-    const Field second(docs[1], src, "", line_of(docs[1], 1));
-    second.fail("one document", fmt::format("{} documents separated by ---", docs.size()));
-  }
-  return Field(docs.empty() ? YAML::Node() : docs.front(), src, "", 1);
+  return Field(root, src, "", 1);
 }
 
 std::string read_text_file(const std::string& path, std::string_view what_for) {
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec))
+  const std::filesystem::file_status st = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(st))
     throw InputError(ErrorKind::bad_file, fmt::format("{}: cannot read {}: no such file", path, what_for));
-  if (std::filesystem::is_directory(path, ec))
+  if (std::filesystem::is_directory(st))
     throw InputError(ErrorKind::bad_file, fmt::format("{}: cannot read {}: it is a directory", path, what_for));
+  if (!std::filesystem::is_regular_file(st))
+    throw InputError(ErrorKind::bad_file, fmt::format("{}: cannot read {}: not a regular file", path, what_for));
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxFileBytes)
+    throw InputError(ErrorKind::bad_file, fmt::format("{}: cannot read {}: expected at most {} bytes, found {}", path,
+                                                      what_for, kMaxFileBytes, size));
   std::ifstream in(path, std::ios::binary);
   if (!in)
     throw InputError(ErrorKind::bad_file,
                      fmt::format("{}: cannot read {}: {}", path, what_for, std::strerror(errno)));
-  std::ostringstream ss;
-  ss << in.rdbuf();
+  // Read in pieces, at most one byte more than the limit: a file that grows while it is read is refused too.
+  std::string text;
+  char piece[65536];
+  while (in && text.size() <= kMaxFileBytes) {
+    in.read(piece, sizeof piece);
+    text.append(piece, static_cast<std::size_t>(in.gcount()));
+  }
   if (in.bad()) throw InputError(ErrorKind::bad_file, fmt::format("{}: cannot read {}: read error", path, what_for));
-  return ss.str();
+  if (text.size() > kMaxFileBytes)
+    throw InputError(ErrorKind::bad_file, fmt::format("{}: cannot read {}: expected at most {} bytes, found more",
+                                                      path, what_for, kMaxFileBytes));
+  return text;
 }
 
 Field parse_file(const std::string& path) { return parse(read_text_file(path, "the file"), path); }

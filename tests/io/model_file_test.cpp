@@ -236,6 +236,72 @@ TEST(ModelFileRefuses, YamlSyntaxErrorsWithTheirLine) {
   refused(kValid + "---\nname: second\n", 28, "document");  // one document only
 }
 
+// yaml-cpp 0.7 never consumes a ',' where a document or a value would start: its LoadAll handed out the same
+// empty document forever (the program never returned, ~250 MB/s). Refused at its line and column.
+TEST(ModelFileRefuses, ACommaWhereADocumentOrValueWouldStartAtItsLine) {
+  EXPECT_NE(refused(",", 1, "document").find("found ',' where a document or a value was expected at column 1"),
+            std::string::npos);
+  EXPECT_NE(refused("# c\n  ,\n", 2, "document").find("at column 3"), std::string::npos);
+  refused("[a] ,\n", 1, "document");
+  refused("\"x\" ,\n", 1, "document");
+  refused(kValid + "---\n,\n", 28, "document");  // a second document: refused as one, before the comma
+  refused("--- ,\n", 1, "document");
+}
+
+TEST(ModelFileRefuses, TextThatIsNotUtf8AtItsLineAndColumn) {
+  const std::string latin1 = refused(with("name: test_arm", "name: caf\xe9"), 1, "document");
+  EXPECT_NE(latin1.find("expected UTF-8 text, found the byte 0xe9 at column 10"), std::string::npos) << latin1;
+  refused(with("name: test_arm", "name: a\xc0\xaf"), 1, "document");          // an overlong '/'
+  refused(with("name: test_arm", "name: \xed\xa0\x80"), 1, "document");       // a surrogate
+  refused(with("name: test_arm", "name: \xf4\x90\x80\x80"), 1, "document");  // above U+10FFFF
+  refused(with("name: test_arm", "name: ab\xe2\x82"), 1, "document");          // cut off
+  // Nor can an escape make such bytes: yaml-cpp refuses a surrogate or a code point above U+10FFFF.
+  EXPECT_NE(refused(with("name: test_arm", "name: \"\\ud800\""), 1, "document").find("invalid unicode: 55296"),
+            std::string::npos);
+  EXPECT_NE(refused(with("name: test_arm", "name: \"\\U00110000\""), 1, "document").find("invalid unicode"),
+            std::string::npos);
+  EXPECT_EQ(parse_model(with("name: test_arm", "name: \"bras \xc3\xa0 \xe2\x82\xac \xf0\x9f\xa4\x96\""), "ok.yaml").name,
+            "bras \xc3\xa0 \xe2\x82\xac \xf0\x9f\xa4\x96");
+}
+
+// 10^6 links took 31 s and 4.3 GB before the count was refused: the nodes are counted before any is built.
+TEST(ModelFileRefuses, AMillionLinksBeforeAnyIsBuilt) {
+  std::string text = "name: big\nlinks:\n";
+  for (int i = 0; i < 1000000; ++i) text += "- {}\n";
+  // Node 100001 (the root, name, big, links, the list, then one per link) is the map of link 99996, on line 99998.
+  const std::string msg = refused(text, static_cast<int>(yaml::kMaxNodes) - 2, "document");
+  EXPECT_NE(msg.find("more than 100000 nodes"), std::string::npos) << msg;
+  std::string seven = "name: seven\nlinks:\n";
+  for (int i = 0; i < 8; ++i) seven += "- {a: 1, mass: 1, com: [0, 0, 0], inertia: [1, 1, 1]}\n";
+  EXPECT_NE(refused(seven, 2, "links").find("a list of 1 to 7 links"), std::string::npos);
+}
+
+TEST(ModelFileRefuses, WhatIsNotARegularFileAndAFileOverTheLimit) {
+  for (const char* dev : {"/dev/zero", "/dev/urandom", "/dev/null"}) {
+    try {
+      (void)load_model_file(dev);
+      ADD_FAILURE() << dev << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::bad_file);
+      EXPECT_EQ(std::string(e.what()), std::string(dev) + ": cannot read the model file: not a regular file");
+    }
+  }
+  const std::filesystem::path big =
+      std::filesystem::temp_directory_path() / ("ismc_big_" + std::to_string(::getpid()) + ".yaml");
+  std::ofstream(big) << "name: x\n";
+  std::filesystem::resize_file(big, yaml::kMaxFileBytes + 1);  // sparse: no disk is used
+  try {
+    (void)load_model_file(big.string());
+    ADD_FAILURE() << "accepted a file over the limit";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::bad_file);
+    EXPECT_NE(std::string(e.what()).find(": cannot read the model file: expected at most 16777216 bytes, found 16777217"),
+              std::string::npos)
+        << e.what();
+  }
+  std::filesystem::remove(big);
+}
+
 TEST(ModelFileRefuses, UnknownKeysAtEveryLevel) {
   EXPECT_NE(refused(with("convention:", "conventoin:"), 2, "conventoin").find("'conventoin'"), std::string::npos);
   refused(with("    qd_limit: 2\n", "    qd_limt: 2\n"), 13, "links[0].qd_limt");

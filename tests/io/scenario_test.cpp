@@ -122,6 +122,22 @@ TEST(Scenario, AUrdfPlantModelReadsTheChainAndMotorsPlantUrdfNames) {
   }
 }
 
+// The rows of docs/reliability.md the scenario reader answers: an override whose value is empty is a usage
+// error, one that yaml-cpp 0.7 would loop on is refused as its text, and bytes that are not UTF-8 are refused
+// at their line before anything runs.
+TEST(Scenario, RefusesAnEmptyOverrideAndACommaAndBytesThatAreNotUtf8) {
+  EXPECT_HAS(refusal(kValid, {"sim.period="}, ErrorKind::usage),
+             "--set sim.period=: expected a value after '=' (null or ~ for an empty one), found none");
+  EXPECT_HAS(refusal(kValid, {"sim.period=  "}, ErrorKind::usage), "expected a value after '='");
+  EXPECT_HAS(refusal(kValid, {"sim.period=,"}),
+             "--set sim.period=,:1: document: expected valid YAML or JSON, found ',' where a document or a value was "
+             "expected at column 1");
+  EXPECT_HAS(refusal(kValid, {"sim.period=[1] ,"}), "found ','");
+  EXPECT_HAS(refusal(kValid, {"sim.period=\xff"}), "--set sim.period=\xff:1: document: expected UTF-8 text");
+  EXPECT_HAS(refusal(with("sim:\n", "description: caf\xe9\nsim:\n")),
+             "s.yaml:15: document: expected UTF-8 text, found the byte 0xe9 at column 17");
+}
+
 TEST(Scenario, RefusesAnUnknownKey) {
   const std::string m = refusal(with("  payload: {mass: 0.6}\n", "  payload: {mass: 0.6}\n  mass: 3\n"));
   EXPECT_HAS(m, "s.yaml:5: plant.mass: expected one of the keys model, urdf, engine, payload, friction, actuator_limits, "

@@ -127,5 +127,17 @@ TEST(SweepSpec, RefusesWhatCannotRunNamingTheLineAndField) {
   EXPECT_NE(refusal("scenario: s\nsed: 1\n").find("sed"), std::string::npos);
 }
 
+// Found by tests/fuzz (regressions/sweep_spec): a fixed override whose value is not YAML was taken, and every
+// run of the sweep then failed on it. Refused at the spec's line, as an empty value is.
+TEST(SweepSpec, RefusesAFixedOverrideWhoseValueIsNotYamlAtItsLine) {
+  const std::string bad = refusal("scenario: s\nset:\n  - sim.duration=2\n  - sim.duration=`.5\n");
+  EXPECT_NE(bad.find("spec.yaml:4: set[1]: expected an override key=value whose value is YAML"), std::string::npos)
+      << bad;
+  const std::string empty = refusal("scenario: s\nset: [sim.duration=]\n");
+  EXPECT_NE(empty.find("spec.yaml:2: set[0]: expected an override key=value with a value"), std::string::npos)
+      << empty;
+  EXPECT_EQ(parse("scenario: s\nset: [sim.duration=2, plant.payload.mass=~]\n").fixed.size(), 2u);
+}
+
 }  // namespace
 }  // namespace ismc

@@ -325,6 +325,8 @@ std::string arm(const std::string& extra_links, const std::string& extra_joints,
 }
 
 TEST(UrdfModel, BadFilesAreRefusedWithFileAndLine) {
+  std::string nest;  // levels 2 to 100 on line 2 (the robot element is level 1): the <b> of line 3 is the 101st
+  for (int k = 0; k < 99; ++k) nest += "<a>";
   const std::vector<Bad> bad = {
       {"XML error", "<robot name=\"r\">\n<link name=\"a\">\n</robot>\n", 3, "XML error"},
       {"missing link", arm("", "<joint name=\"j2\" type=\"revolute\"><parent link=\"l1\"/>\n<child link=\"nowhere\"/></joint>\n"), 6,
@@ -357,6 +359,10 @@ TEST(UrdfModel, BadFilesAreRefusedWithFileAndLine) {
       {"a joint that moves nothing", "<robot name=\"r\">\n<link name=\"base\"/>\n<link name=\"l1\"/>\n"
        "<joint name=\"j1\" type=\"continuous\"><parent link=\"base\"/><child link=\"l1\"/></joint>\n</robot>\n",
        4, "moves no mass"},
+      // Found by tests/fuzz (regressions/urdf): TinyXML parses a nest of elements recursively and a deep one
+      // overflowed the stack. Refused at the line of the 101st level.
+      {"nested too deep", "<robot name=\"r\">\n" + nest + "\n<b>\n</robot>\n", 3, "nested at most 100 deep"},
+      {"not UTF-8", "<robot name=\"r\">\n<link name=\"caf\xe9\"/>\n</robot>\n", 2, "expected UTF-8 text, found the byte 0xe9"},
   };
   for (const Bad& b : bad) {
     try {

@@ -26,15 +26,26 @@ namespace ismc::yaml {
 
 class Field;
 
-/// Parses one YAML (or JSON) document. A syntax error is refused with its line; an empty document gives a
-/// null root; more than one document is refused.
+/// Largest input file read (model, scenario, sweep spec, URDF): 16 MiB, far above any hand-written file.
+inline constexpr std::size_t kMaxFileBytes = std::size_t{16} << 20;
+/// Most nodes (scalars, lists, mappings) in one document: a model or a scenario has a few hundred.
+inline constexpr std::size_t kMaxNodes = 100000;
+
+/// Parses one YAML (or JSON) document. Refused with the line (and column): text that is not UTF-8, a syntax
+/// error, a ',' where a document or a value would start (yaml-cpp 0.7 would loop on it), more than kMaxNodes
+/// nodes (counted before any is built) and more than one document. An empty document gives a null root.
 Field parse(const std::string& text, const std::string& source);
 
 /// Reads and parses a file; an unreadable or missing file is refused naming the path.
 Field parse_file(const std::string& path);
 
-/// Reads a whole file into a string; refuses (bad_file, naming the path and what_for) if it cannot.
+/// Reads a whole file into a string; refuses (bad_file, naming the path and what_for) a missing file, a
+/// directory, anything that is not a regular file (a device, a FIFO) and a file over kMaxFileBytes.
 std::string read_text_file(const std::string& path, std::string_view what_for);
+
+/// Refuses (bad_file, "SOURCE:LINE: document: expected UTF-8 text, found the byte 0x.. at column C") text that
+/// is not well-formed UTF-8 (RFC 3629: shortest forms, no surrogates, nothing above U+10FFFF).
+void check_utf8(std::string_view text, const std::string& source);
 
 /// One node of a parsed document with its file, line (1-based) and path.
 class Field {
