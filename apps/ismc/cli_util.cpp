@@ -1,6 +1,5 @@
 #include "cli_util.hpp"
 
-#include <cerrno>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -47,31 +46,13 @@ void with_mpi_job(const std::function<void(const MpiSession&)>& body) {
   }
 }
 
-std::vector<double> parse_vector(const std::string& option, const std::string& text, int expected_count) {
-  std::vector<double> out;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = text.find(',', start);
-    const std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    const char* b = item.c_str();
-    char* e = nullptr;
-    errno = 0;
-    const double v = std::strtod(b, &e);
-    while (*e == ' ') ++e;
-    if (item.empty() || e == b || *e != '\0' || errno == ERANGE)
-      throw InputError(ErrorKind::usage, fmt::format("{}: expected a number at position {}, found '{}'", option,
-                                                     out.size() + 1, item));
-    if (!std::isfinite(v))
-      throw InputError(ErrorKind::usage, fmt::format("{}: expected a finite number at position {}, found '{}'",
-                                                     option, out.size() + 1, item));
-    out.push_back(v);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  if (expected_count >= 0 && static_cast<int>(out.size()) != expected_count)
-    throw InputError(ErrorKind::usage, fmt::format("{}: expected {} comma-separated values, found {}", option,
-                                                   expected_count, out.size()));
-  return out;
+CLI::Option* non_empty(CLI::Option* o) {
+  return o->check(CLI::Validator(
+      [](std::string& s) {
+        return s.find_first_not_of(' ') == std::string::npos ? std::string("expected a value, found an empty one")
+                                                             : std::string();
+      },
+      ""));
 }
 
 nlohmann::json to_json(const Eigen::MatrixXd& m) {

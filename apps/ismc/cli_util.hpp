@@ -11,12 +11,20 @@
 #include <nlohmann/json.hpp>
 
 #include "ismc/campaign/sweep.hpp"
+#include "ismc/io/number_list.hpp"
 #include "ismc/io/urdf_model.hpp"
 
 namespace ismc::app {
 
-/// Parses "v1,v2,...,vn" into exactly n finite doubles; throws InputError(usage) naming the option.
-std::vector<double> parse_vector(const std::string& option, const std::string& text, int expected_count);
+/// Parses "v1,v2,...,vn" into exactly n finite doubles (io/number_list.hpp; any count for n < 0); throws
+/// InputError(usage) naming the option, also for an empty text (`--q ''`).
+inline std::vector<double> parse_vector(const std::string& option, const std::string& text, int expected_count) {
+  return parse_number_list(option, text, expected_count);
+}
+
+/// Refuses an empty value of option o (`--q ''`, `--out ''`) as a usage error instead of taking it for the
+/// option's absence; returns o.
+CLI::Option* non_empty(CLI::Option* o);
 
 /// Row-major nested JSON arrays of a matrix; a vector becomes a flat array.
 nlohmann::json to_json(const Eigen::MatrixXd& m);

@@ -383,11 +383,11 @@ void register_dlcc(CLI::App& app) {
   cmd->add_option("--extra-steps", a->extra_steps, "scan steps beyond the first failure (non-monotonic check)")
       ->capture_default_str();
   cmd->add_option("--threads", a->threads, "worker threads (0: one per hardware thread)")->capture_default_str();
-  cmd->add_option("--window", a->window, "START,END in seconds: the span over which the criterion is evaluated");
+  non_empty(cmd->add_option("--window", a->window, "START,END in seconds: the span over which the criterion is evaluated"));
   cmd->add_flag("--from-path-start", a->from_path_start,
                 "tracking: open the path-error window at the zero-payload run's first sample within the bound of the "
                 "path (fixed before the search, the same for every payload; torque bounds still count from t = 0)");
-  cmd->add_option("--out", a->out, "write DIR/dlcc.json and DIR/tried.csv");
+  non_empty(cmd->add_option("--out", a->out, "write DIR/dlcc.json and DIR/tried.csv"));
   cmd->add_option("--set", a->sets, "override a scenario value before validation, e.g. sim.duration=3 (repeatable)")
       ->allow_extra_args(false);
   cmd->add_option("--compare", a->compare, "comma-separated laws, e.g. smc,bl_smc,ismc,ctc,pd: one DLCC each");

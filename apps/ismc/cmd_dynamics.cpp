@@ -67,9 +67,9 @@ void register_dynamics(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("dynamics", "M(q), c(q,qd), g(q), tau = M qdd + c + g, tool pose and Jacobian");
   cmd->add_option("--model", args->model, "built-in model name, model file or URDF file")->required();
   add_urdf_options(cmd, args->urdf);
-  cmd->add_option("--q", args->q, "joint angles q1,..,qn (rad)")->required();
-  cmd->add_option("--qd", args->qd, "joint speeds (rad/s), default 0");
-  cmd->add_option("--qdd", args->qdd, "joint accelerations (rad/s^2), default 0");
+  non_empty(cmd->add_option("--q", args->q, "joint angles q1,..,qn (rad)"))->required();
+  non_empty(cmd->add_option("--qd", args->qd, "joint speeds (rad/s), default 0"));
+  non_empty(cmd->add_option("--qdd", args->qdd, "joint accelerations (rad/s^2), default 0"));
   cmd->add_option("--payload", args->payload, "payload mass (kg) replacing the model's")
       ->each([args](const std::string&) { args->payload_set = true; });
   cmd->callback([args] { run_dynamics(*args); });

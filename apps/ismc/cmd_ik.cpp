@@ -64,9 +64,9 @@ void register_ik(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("ik", "inverse kinematics by damped least squares, inside the joint limits");
   cmd->add_option("--model", args->model, "built-in model name, model file or URDF file")->required();
   add_urdf_options(cmd, args->urdf);
-  cmd->add_option("--xyz", args->xyz, "tool position x,y,z (m) in the world frame")->required();
-  cmd->add_option("--rpy", args->rpy, "tool orientation roll,pitch,yaw (rad, fixed axes x-y-z); position only if absent");
-  cmd->add_option("--seed", args->seed, "starting joint angles (rad), default 0");
+  non_empty(cmd->add_option("--xyz", args->xyz, "tool position x,y,z (m) in the world frame"))->required();
+  non_empty(cmd->add_option("--rpy", args->rpy, "tool orientation roll,pitch,yaw (rad, fixed axes x-y-z); position only if absent"));
+  non_empty(cmd->add_option("--seed", args->seed, "starting joint angles (rad), default 0"));
   cmd->callback([args] { run_ik(*args); });
 }
 

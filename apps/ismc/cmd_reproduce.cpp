@@ -48,7 +48,7 @@ void register_reproduce(CLI::App& app) {
   auto args = std::make_shared<ReproduceArgs>();
   CLI::App* cmd = app.add_subcommand(
       "reproduce", "rebuild the paper's results as a report: DIR/report.md, DIR/report.html, figures and data");
-  cmd->add_option("--out", args->out, "report folder (default out/; an earlier report there is replaced)");
+  non_empty(cmd->add_option("--out", args->out, "report folder (default out/; an earlier report there is replaced)"));
   cmd->add_option("--examples", args->examples,
                   "folder of the example scenarios (default: the source tree's examples/, found automatically)");
   cmd->add_option("--threads", args->threads, "worker threads (default 0: one per hardware thread)");

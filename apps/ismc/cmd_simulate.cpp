@@ -155,7 +155,7 @@ void register_simulate(CLI::App& app) {
   auto args = std::make_shared<SimulateArgs>();
   CLI::App* cmd = app.add_subcommand("simulate", "run a scenario file: DIR/trajectory.csv and DIR/summary.json");
   cmd->add_option("scenario", args->scenario, "scenario file (docs/scenario-format.md)")->required();
-  cmd->add_option("--out", args->out, "output folder (default: output.dir of the file, else out/<scenario name>)");
+  non_empty(cmd->add_option("--out", args->out, "output folder (default: output.dir of the file, else out/<scenario name>)"));
   cmd->add_option("--set", args->sets, "override a scenario value before validation, e.g. plant.payload.mass=0.5")
       ->allow_extra_args(false);
   cmd->callback([args] { run_simulate(*args); });

@@ -68,7 +68,7 @@ void register_sweep(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "sweep", "run every point of a sweep spec (grid, random draws) into DIR/runs.csv and DIR/summary.json");
   cmd->add_option("spec", args->spec, "sweep spec file (docs/sweeps.md)")->required();
-  cmd->add_option("--out", args->out, "output folder (resumed if it holds an unfinished sweep of the same spec)")
+  non_empty(cmd->add_option("--out", args->out, "output folder (resumed if it holds an unfinished sweep of the same spec)"))
       ->required();
   cmd->add_option("--threads", args->threads, "worker threads per process (default: all cores; 1 per MPI rank)");
   cmd->add_option("--set", args->sets, "override a scenario value of every run, e.g. sim.duration=3")

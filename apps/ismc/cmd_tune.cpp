@@ -272,7 +272,7 @@ void register_tune(CLI::App& app) {
   for (const std::string& n : tune_algorithms()) algorithms += (algorithms.empty() ? "" : ", ") + n;
   cmd->add_option("--objective", a->objective, "minimised metric or dlcc (maximised): " + objectives)->required();
   cmd->add_option("--budget", a->budgets, "KEY=VALUE constraint, repeatable: " + budgets)->allow_extra_args(false);
-  cmd->add_option("--out", a->out, "output folder: tuned.yaml, history.csv, result.json")->required();
+  non_empty(cmd->add_option("--out", a->out, "output folder: tuned.yaml, history.csv, result.json"))->required();
   cmd->add_option("--params", a->params, "comma-separated parameters of the law (default: every numeric one)");
   cmd->add_option("--joints", a->joints, "all or 1-based joints whose parameters are tuned (default all)");
   cmd->add_flag("--per-joint", a->per_joint, "one variable per joint instead of one shared by the tuned joints");
