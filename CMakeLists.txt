@@ -45,6 +45,19 @@ target_include_directories(ismc_core INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT
                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(ismc_core INTERFACE Eigen3::Eigen)
 
+# The fuzz targets (tests/fuzz, docs/reliability.md) are a tree of their own, compiled by clang with libFuzzer
+# and the sanitizers; it builds the targets and the library sources they reach, nothing else.
+option(ISMC_FUZZ "Build only the libFuzzer targets of tests/fuzz (clang)" OFF)
+if(ISMC_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "ISMC_FUZZ=ON needs clang (libFuzzer), found ${CMAKE_CXX_COMPILER_ID}: configure a tree "
+                        "of its own with CXX=clang++-14 (make test-fuzz)")
+  endif()
+  enable_testing()
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
+
 # Host-only compiled code: file formats, built-in robots, simulator, analysis, reports.
 file(GLOB_RECURSE ISMC_HOST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(ismc_host STATIC ${ISMC_HOST_SOURCES})

@@ -3,9 +3,10 @@ SHELL := /bin/bash
 JOBS ?= $(shell nproc)
 BUILD := build
 BUILD_ASAN := build-asan
+BUILD_FUZZ := build-fuzz
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build program demo test test-release test-asan bench clean firmware
+.PHONY: all deps configure build program demo test test-release test-asan test-fuzz bench clean firmware
 
 all: build
 
@@ -40,7 +41,7 @@ firmware: deps
 # is compiled at -O1 with line tables only (-g1): the checks are the same, the compile time about half of -O2 -g
 # (docs/PERFORMANCE.md, "Build time").
 ASAN_CXX_FLAGS := -O1 -g1 -DNDEBUG
-test: test-release test-asan
+test: test-release test-asan test-fuzz
 
 test-release: build firmware
 	@ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
@@ -53,8 +54,18 @@ test-asan: deps firmware
 	 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
 	 ctest --test-dir $(BUILD_ASAN) --output-on-failure -j $(JOBS)
 
+# The fuzz targets (tests/fuzz, docs/reliability.md): a tree of their own, clang with libFuzzer, ASan and UBSan,
+# holding only the targets and the library sources they reach; CTest runs each for a fixed number of executions
+# and over its regression inputs. scripts/fuzz runs them for longer.
+FUZZ_CXX ?= clang++-14
+test-fuzz: deps
+	@CXX=$(FUZZ_CXX) cmake -S . -B $(BUILD_FUZZ) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+	  -DISMC_FUZZ=ON -DISMC_BUILD_TESTS=OFF -DISMC_BUILD_BENCH=OFF -DISMC_BUILD_PYTHON=OFF $(CMAKE_FLAGS) >/dev/null
+	@cmake --build $(BUILD_FUZZ) -j $(JOBS)
+	@ctest --test-dir $(BUILD_FUZZ) --output-on-failure -j $(JOBS)
+
 bench: build
 	@for b in $(BUILD)/bin/bench_*; do echo "== $$b"; $$b; done
 
 clean:
-	rm -rf $(BUILD) $(BUILD_ASAN) out
+	rm -rf $(BUILD) $(BUILD_ASAN) $(BUILD_FUZZ) out

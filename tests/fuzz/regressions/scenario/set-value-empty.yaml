@@ -1,0 +1,2 @@
+#set sim.period=
+name: t
