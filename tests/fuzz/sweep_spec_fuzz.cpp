@@ -1,5 +1,5 @@
 // The sweep spec reader (io/sweep_spec.hpp) on any bytes. A refusal is InputError(bad_file) naming the
-// source; for an accepted spec, the overrides of its first runs are KEY=VALUE texts whose value is one YAML
+// source; for an accepted spec, the run count is grid points x draws (when that product fits), the overrides of its first runs are KEY=VALUE texts whose value is one YAML
 // document the scenario reader parses (the spec never makes a --set the scenario would refuse as text).
 #include <algorithm>
 #include <cstddef>
@@ -24,7 +24,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   (void)spec.canonical();
   const std::size_t runs = spec.run_count();
-  ISMC_FUZZ_CHECK(runs == spec.grid_points() * static_cast<std::size_t>(spec.draws), "runs %zu", runs);
+  std::size_t product = 0;
+  if (!__builtin_mul_overflow(spec.grid_points(), static_cast<std::size_t>(spec.draws), &product))
+    ISMC_FUZZ_CHECK(runs == product, "runs %zu, grid points x draws %zu", runs, product);
   for (std::size_t run = 0; run < std::min<std::size_t>(runs, 3); ++run)
     for (const std::string& o : spec.overrides(run, 6)) {
       const std::size_t eq = o.find('=');
