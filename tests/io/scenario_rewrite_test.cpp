@@ -45,6 +45,19 @@ TEST(ScenarioRewrite, OverridesReadBackToTheScenarioTheyMake) {
   EXPECT_THROW(rewrite_scenario_yaml(kExample, {"name.x=1"}, dir.string()), InputError);
 }
 
+// As the scenario reader: an override with nothing after '=' is a usage error, not a null.
+TEST(ScenarioRewrite, AnOverrideWithoutAValueIsAUsageError) {
+  const fs::path dir = fs::temp_directory_path() / ("ismc_rewrite_empty_" + std::to_string(::getpid()));
+  try {
+    (void)rewrite_scenario_yaml(kExample, {"sim.period= "}, dir.string());
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::usage);
+    EXPECT_EQ(std::string(e.what()),
+              "--set sim.period= : expected a value after '=' (null or ~ for an empty one), found none");
+  }
+}
+
 TEST(ScenarioRewrite, ARelativeModelFileIsNamedFromTheNewFolder) {
   const fs::path root = fs::temp_directory_path() / ("ismc_rewrite_model_" + std::to_string(::getpid()));
   fs::remove_all(root);
