@@ -67,7 +67,8 @@ SweepGridAxis grid_axis(const std::string& key, const yaml::Field& f) {
   SweepGridAxis axis{key, {}};
   if (f.is_list()) {
     for (const yaml::Field& e : f.elements(1, kMaxRuns, "values")) {
-      if (e.is_map()) e.fail("a value (a number, a word or a list)");
+      // A map, and an empty scalar (`!` or `''`: its override KEY= would be refused by every run).
+      if (e.is_map() || (e.is_scalar() && e.node().Scalar().empty())) e.fail("a value (a number, a word or a list)");
       axis.values.push_back(flow_text(e.node()));
     }
     return axis;

@@ -139,5 +139,16 @@ TEST(SweepSpec, RefusesAFixedOverrideWhoseValueIsNotYamlAtItsLine) {
   EXPECT_EQ(parse("scenario: s\nset: [sim.duration=2, plant.payload.mass=~]\n").fixed.size(), 2u);
 }
 
+// Found by tests/fuzz (regressions/sweep_spec/grid-value-empty-tag.yaml): a grid value that is an empty scalar
+// (a bare tag `!`, or '') made the override "controller.lambda=", refused by every run. Refused at its line.
+TEST(SweepSpec, RefusesAnEmptyGridValueAtItsLine) {
+  const std::string tag = refusal("scenario: s\ngrid:\n  controller.lambda: [0, !, 4]\n");
+  EXPECT_EQ(tag.rfind("spec.yaml:3: ", 0), 0u) << tag;
+  EXPECT_NE(tag.find("controller.lambda[1]: expected a value (a number, a word or a list)"), std::string::npos) << tag;
+  EXPECT_NE(refusal("scenario: s\ngrid:\n  controller.lambda: [1, '']\n").find("spec.yaml:3:"), std::string::npos);
+  const SweepSpec ok = parse("scenario: s\ngrid:\n  controller.lambda: [0, 2, 4]\n");
+  EXPECT_EQ(ok.overrides(1, 2), std::vector<std::string>{"controller.lambda=2"});
+}
+
 }  // namespace
 }  // namespace ismc

@@ -1,0 +1,3 @@
+scenario: ../exames/itional)
+grid:                        # eombination, tha last axis fast>st
+  controller.lambda: [0,  !,2 4]            # %a list eof la
