@@ -1,6 +1,5 @@
 #include "cli_util.hpp"
 
-#include <cerrno>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -24,7 +23,9 @@ std::optional<DlccCriterion> criterion_option(const std::string& text) {
 CLI::Validator non_empty(const std::string& what) {
   return CLI::Validator(
       [what](std::string& value) {
-        return value.empty() ? fmt::format("expected {}, found an empty text", what) : std::string();
+        return value.find_first_not_of(' ') == std::string::npos
+                   ? fmt::format("expected {}, found an empty text", what)
+                   : std::string();
       },
       "", "NON_EMPTY");
 }
@@ -55,33 +56,6 @@ void with_mpi_job(const std::function<void(const MpiSession&)>& body) {
     std::fflush(stderr);
     mpi.abort(1);
   }
-}
-
-std::vector<double> parse_vector(const std::string& option, const std::string& text, int expected_count) {
-  std::vector<double> out;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = text.find(',', start);
-    const std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    const char* b = item.c_str();
-    char* e = nullptr;
-    errno = 0;
-    const double v = std::strtod(b, &e);
-    while (*e == ' ') ++e;
-    if (item.empty() || e == b || *e != '\0' || errno == ERANGE)
-      throw InputError(ErrorKind::usage, fmt::format("{}: expected a number at position {}, found '{}'", option,
-                                                     out.size() + 1, item));
-    if (!std::isfinite(v))
-      throw InputError(ErrorKind::usage, fmt::format("{}: expected a finite number at position {}, found '{}'",
-                                                     option, out.size() + 1, item));
-    out.push_back(v);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  if (expected_count >= 0 && static_cast<int>(out.size()) != expected_count)
-    throw InputError(ErrorKind::usage, fmt::format("{}: expected {} comma-separated values, found {}", option,
-                                                   expected_count, out.size()));
-  return out;
 }
 
 nlohmann::json to_json(const Eigen::MatrixXd& m) {

@@ -386,7 +386,8 @@ void register_dlcc(CLI::App& app) {
   cmd->add_option("--extra-steps", a->extra_steps, "scan steps beyond the first failure (non-monotonic check)")
       ->capture_default_str();
   cmd->add_option("--threads", a->threads, "worker threads (0: one per hardware thread)")->capture_default_str();
-  cmd->add_option("--window", a->window, "START,END in seconds: the span over which the criterion is evaluated");
+  cmd->add_option("--window", a->window, "START,END in seconds: the span over which the criterion is evaluated")
+      ->check(non_empty("START,END"));
   cmd->add_flag("--from-path-start", a->from_path_start,
                 "tracking: open the path-error window at the zero-payload run's first sample within the bound of the "
                 "path (fixed before the search, the same for every payload; torque bounds still count from t = 0)");

@@ -17,8 +17,8 @@
 
 #include "ismc/control/registry.hpp"
 #include "ismc/core/errors.hpp"
+#include "ismc/io/memory_budget.hpp"
 #include "ismc/io/model_file.hpp"
-#include "ismc/io/trajectory_csv.hpp"
 #include "ismc/io/urdf_model.hpp"
 #include "ismc/io/yaml_util.hpp"
 #include "ismc/model/builtin.hpp"
@@ -154,7 +154,12 @@ void parse_overrides(const std::vector<std::string>& texts, Registry& reg) {
                                                      "plant.payload.mass=0.5), found '{}'",
                                                      text, text));
     const std::string source = "--set " + text;
-    const Field parsed = yaml::parse(text.substr(eq + 1), source);
+    const std::string value = text.substr(eq + 1);
+    if (value.find_first_not_of(" \t") == std::string::npos)
+      throw InputError(ErrorKind::usage, fmt::format("--set {}: expected a value after '=' (null or ~ for an empty "
+                                                     "one), found none",
+                                                     text));
+    const Field parsed = yaml::parse(value, source);
     reg.overrides.insert_or_assign(
         key, Override{text, Field(parsed.node(), std::make_shared<const std::string>(source), key, 0), false});
   }
@@ -979,7 +984,7 @@ Scenario parse_root(const Field& root, const std::string& source, const std::str
   // output.trajectory_csv, the trace and its CSV (io/trajectory_csv.hpp) must fit in half of this machine's memory.
   {
     const long samples = sc.expected_samples();
-    const double table = static_cast<double>(samples) * (3.0 * n + 7.0) * 8.0;
+    const double table = reference_table_bytes(n, samples);
     const double trace = sc.trajectory_csv ? trajectory_memory_bytes(n, samples) : 0.0;
     const double half = 0.5 * physical_memory_bytes();
     if (half > 0.0 && table + trace > half)

@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include "ismc/core/errors.hpp"
 #include "ismc/io/yaml_util.hpp"
 
 namespace ismc {
@@ -67,7 +68,8 @@ SweepGridAxis grid_axis(const std::string& key, const yaml::Field& f) {
   SweepGridAxis axis{key, {}};
   if (f.is_list()) {
     for (const yaml::Field& e : f.elements(1, kMaxRuns, "values")) {
-      if (e.is_map()) e.fail("a value (a number, a word or a list)");
+      // A map, and an empty scalar (`!` or `''`: its override KEY= would be refused by every run).
+      if (e.is_map() || (e.is_scalar() && e.node().Scalar().empty())) e.fail("a value (a number, a word or a list)");
       axis.values.push_back(flow_text(e.node()));
     }
     return axis;
@@ -231,6 +233,16 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& source, c
       const std::size_t eq = o.find('=');
       if (eq == std::string::npos || eq == 0) e.fail("an override key=value", fmt::format("'{}'", o));
       check_key(e, o.substr(0, eq));
+      // The value as the scenario reader will parse it, so that a bad one is refused here, at its line, and
+      // not by every run.
+      const std::string value = o.substr(eq + 1);
+      if (value.find_first_not_of(" \t") == std::string::npos)
+        e.fail("an override key=value with a value (null or ~ for an empty one)", fmt::format("'{}'", o));
+      try {
+        (void)yaml::parse(value, "--set " + o);
+      } catch (const InputError& err) {
+        e.fail("an override key=value whose value is YAML", fmt::format("'{}' ({})", o, err.what()));
+      }
       s.fixed.push_back(o);
     }
   }

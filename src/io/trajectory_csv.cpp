@@ -173,16 +173,6 @@ void write_trajectory_csv(const std::string& path, const Trace& trace) {
   file.commit();
 }
 
-double trajectory_memory_bytes(int dof, long samples) {
-  const double columns = 8.0 * dof + 7.0;
-  return static_cast<double>(samples) * columns * (8.0 + 12.5);
-}
-
-double physical_memory_bytes() {
-  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGESIZE);
-  return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 0.0;
-}
-
 void write_file_atomic(const std::string& path, std::string_view text) {
   AtomicFile file(path);
   file.write(text.data(), text.size());

@@ -214,9 +214,12 @@ TEST_F(SimulateCli, ANumericalFailureExits4WithItsSummary) {
   EXPECT_TRUE(s.contains("fail_quantity"));
   const Csv c = read_csv(out / "trajectory.csv");
   EXPECT_EQ(static_cast<long>(c.rows.size()), s["samples"].get<long>());
-  // No temporary file is left beside the outputs.
+  // No temporary file is left beside the outputs: the run's two files and the mark of a folder ismc wrote
+  // (io/staged_directory.hpp).
   for (const auto& e : fs::directory_iterator(out))
-    EXPECT_TRUE(e.path().filename() == "summary.json" || e.path().filename() == "trajectory.csv") << e.path();
+    EXPECT_TRUE(e.path().filename() == "summary.json" || e.path().filename() == "trajectory.csv" ||
+                e.path().filename() == ".ismc-report")
+        << e.path();
 }
 
 TEST_F(SimulateCli, AnUnwritableOutputExits6) {
