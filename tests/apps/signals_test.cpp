@@ -22,6 +22,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "processes.hpp"
 #include "program.hpp"
 
 namespace {
@@ -37,27 +38,6 @@ std::map<std::string, std::string> snapshot(const fs::path& dir) {
     m[rel] = e.is_directory() ? std::string("<dir>") : ismc::test::slurp(e.path());
   }
   return m;
-}
-
-/// Processes whose parent is this process (orphans of a killed ismc are re-parented to a subreaper), zombies
-/// excepted.
-std::vector<pid_t> live_children() {
-  std::vector<pid_t> out;
-  const std::string me = std::to_string(::getpid());
-  for (const auto& e : fs::directory_iterator("/proc")) {
-    const std::string name = e.path().filename().string();
-    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::ifstream st(e.path() / "stat");
-    std::string line;
-    if (!std::getline(st, line)) continue;
-    const std::size_t close = line.rfind(')');
-    if (close == std::string::npos) continue;
-    char state = 0;
-    long ppid = 0;
-    if (std::sscanf(line.c_str() + close + 1, " %c %ld", &state, &ppid) != 2) continue;
-    if (std::to_string(ppid) == me && state != 'Z') out.push_back(static_cast<pid_t>(std::stol(name)));
-  }
-  return out;
 }
 
 void reap_zombies() {
@@ -134,7 +114,8 @@ void run_case(const Case& c, const fs::path& work, std::mt19937& rng) {
                              " s: " + ismc::test::slurp(parent / "log.txt");
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     reap_zombies();
-    const std::vector<pid_t> orphans = live_children();
+    // Orphans of a killed ismc are re-parented to this process, a subreaper.
+    const std::vector<pid_t> orphans = ismc::test::live_children(::getpid());
     EXPECT_TRUE(orphans.empty()) << what << ": " << orphans.size() << " child process(es) outlived ismc";
     for (const pid_t o : orphans) ::kill(o, SIGKILL);
     reap_zombies();

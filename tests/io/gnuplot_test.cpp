@@ -14,9 +14,11 @@
 #include <fstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "ismc/core/errors.hpp"
 #include "ismc/io/staged_directory.hpp"
+#include "processes.hpp"
 
 namespace {
 
@@ -104,31 +106,6 @@ TEST(GnuplotProgram, DrawsAFigureAndReportsAFailingScript) {
   fs::remove_all(dir);
 }
 
-/// The pid of a live (not zombie) process whose parent is `parent` and whose name is `comm`, 0 if none.
-pid_t child_named(pid_t parent, const std::string& comm) {
-  for (const auto& e : fs::directory_iterator("/proc")) {
-    const std::string name = e.path().filename().string();
-    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::ifstream st(e.path() / "stat");
-    std::string line;
-    if (!std::getline(st, line)) continue;
-    const std::size_t open = line.find('('), close = line.rfind(')');
-    if (open == std::string::npos || close == std::string::npos) continue;
-    char state = 0;
-    long ppid = 0;
-    if (std::sscanf(line.c_str() + close + 1, " %c %ld", &state, &ppid) != 2) continue;
-    if (ppid == parent && state != 'Z' && line.substr(open + 1, close - open - 1) == comm)
-      return static_cast<pid_t>(std::stol(name));
-  }
-  return 0;
-}
-
-bool gone(pid_t pid) {
-  std::ifstream st("/proc/" + std::to_string(pid) + "/stat");
-  std::string line;
-  return !std::getline(st, line) || line.find(") Z ") != std::string::npos;
-}
-
 TEST(GnuplotProgram, GnuplotDiesWithItsParentEvenOnSigkill) {
   const fs::path gnuplot = ismc::report::require_gnuplot();
   const fs::path dir = fs::temp_directory_path() / ("ismc_gnuplot_kill_" + std::to_string(::getpid()));
@@ -145,7 +122,8 @@ TEST(GnuplotProgram, GnuplotDiesWithItsParentEvenOnSigkill) {
   }
   pid_t child = 0;
   for (int i = 0; i < 500 && child == 0; ++i) {
-    child = child_named(parent, gnuplot.filename().string().substr(0, 15));
+    const std::vector<pid_t> c = ismc::test::live_children(parent, gnuplot.filename().string().substr(0, 15));
+    if (!c.empty()) child = c.front();
     if (child == 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   ASSERT_NE(child, 0) << "gnuplot did not start";
@@ -153,7 +131,7 @@ TEST(GnuplotProgram, GnuplotDiesWithItsParentEvenOnSigkill) {
   ::waitpid(parent, nullptr, 0);
   bool dead = false;
   for (int i = 0; i < 200 && !dead; ++i) {
-    dead = gone(child);
+    dead = ismc::test::process_gone(child);
     if (!dead) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   EXPECT_TRUE(dead) << "gnuplot " << child << " outlived the killed ismc";
