@@ -119,7 +119,13 @@ TEST(ParallelDeathTest, TheInterruptFlagStopsTheJobsAndThrowsInterrupted) {
         std::atomic<int> ran{0};
         try {
           ismc::run_parallel(100, 2, [&](std::size_t i, int) {
-            if (i == 0) ::raise(SIGINT);  // the handler only sets the flag
+            // The handler only sets the flag (and wakes the watcher, which would stop the process 0.5 s later).
+            // The other jobs take 1 ms each, so that the other thread cannot run them all before the flag is set.
+            if (i == 0) {
+              ::raise(SIGINT);
+            } else {
+              std::this_thread::sleep_for(std::chrono::milliseconds(1));
+            }
             ++ran;
           });
           std::_Exit(11);
