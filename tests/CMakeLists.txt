@@ -47,7 +47,8 @@ echo 'no firmware build (make firmware)'; exit 1")
 # skipped, exit 77, without qemu-system-arm).
 add_test(NAME PilCli.SignalsLeaveNoEmulatorTempFolderOrOutput
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/pil/pil_signal_check.py
-                 --ismc $<TARGET_FILE:ismc> --source ${PROJECT_SOURCE_DIR})
+                 --ismc $<TARGET_FILE:ismc> --source ${PROJECT_SOURCE_DIR}
+                 --firmware-dir ${CMAKE_BINARY_DIR}/firmware --firmware-dir ${PROJECT_SOURCE_DIR}/build/firmware)
 set_tests_properties(PilCli.SignalsLeaveNoEmulatorTempFolderOrOutput PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # `ismc sweep` from the command line: an interrupted sweep resumes to the same runs.csv, and (with MPI, in the

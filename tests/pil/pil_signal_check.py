@@ -47,11 +47,18 @@ def main():
     ap.add_argument("--source", required=True)
     ap.add_argument("--seed", type=int, default=14)
     ap.add_argument("--rounds", type=int, default=2)
+    ap.add_argument("--firmware-dir", action="append", default=[],
+                    help="a folder that may hold ismc-mps2.elf (the first that does is used; given in the order to try)")
     a = ap.parse_args()
     if shutil.which("qemu-system-arm") is None:
         print("no qemu-system-arm: skipped")
         return 77
     scenario = os.path.join(a.source, "examples", "iust6r_track.yaml")
+    # The image: the first of the given folders that holds one (the sanitizer tree has none of its own: `make
+    # firmware` builds it beside the Release tree); without any, ismc's default.
+    images = [os.path.join(d, "ismc-mps2.elf") for d in a.firmware_dir]
+    images = [i for i in images if os.path.isfile(i)]
+    elf = ["--elf", images[0]] if images else []
     rng = random.Random(a.seed)
     work = tempfile.mkdtemp(prefix="ismc_pil_signal_")
     tmp = os.path.join(work, "tmp")
@@ -67,7 +74,7 @@ def main():
             name = f"{sig.name}_{r}"
             out = os.path.join(work, name)
             delay = rng.uniform(0.0, latest)
-            p = subprocess.Popen([a.ismc, "pil", scenario, "--qemu", "--set", "sim.duration=3", "--out", out],
+            p = subprocess.Popen([a.ismc, "pil", scenario, "--qemu", "--set", "sim.duration=3", "--out", out] + elf,
                                  env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
             time.sleep(delay)
             if p.poll() is not None:
@@ -113,7 +120,7 @@ def main():
         alive = os.path.join(tmp, f"ismc-pil-{os.getpid()}-Alive1")
         os.mkdir(alive)
         done = subprocess.run([a.ismc, "pil", scenario, "--qemu", "--set", "sim.duration=0.01", "--out",
-                               os.path.join(work, "after")], env=env, stdout=subprocess.DEVNULL,
+                               os.path.join(work, "after")] + elf, env=env, stdout=subprocess.DEVNULL,
                               stderr=subprocess.PIPE, timeout=120)
         if done.returncode != 0:
             failures.append(f"the run after the signals: exit {done.returncode}: {done.stderr.decode()[-400:]}")
