@@ -3,7 +3,6 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
-#include <sys/prctl.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/un.h>
@@ -28,6 +27,7 @@
 #include "ismc/core/errors.hpp"
 #include "ismc/link/message_check.hpp"
 #include "ismc/pil/pil.hpp"
+#include "ismc/run/interrupt.hpp"
 #include "ismc/run/parallel.hpp"
 
 namespace ismc {
@@ -174,7 +174,7 @@ class QemuLink final : public PilLink {
       // terminal's Ctrl-C away from it (the host stops it itself); the parent-death signal ends it if the host
       // dies without doing so (SIGKILL), and the getppid() check closes the race of a parent gone before it.
       ::setpgid(0, 0);
-      if (::prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || ::getppid() != parent) ::_exit(126);
+      if (!set_death_signal(parent)) ::_exit(126);
       const int in = ::open("/dev/null", O_RDONLY);
       if (in >= 0) ::dup2(in, 0);
       ::dup2(log_fd, 1);

@@ -31,25 +31,12 @@
 #include "ismc/core/fast_math.hpp"
 #include "ismc/drive/motor_duty.hpp"
 #include "ismc/model/builtin.hpp"
+#include "firmware_image.hpp"
 
 namespace ismc::firmware {
 namespace {
 
 namespace fs = std::filesystem;
-
-bool have(const char* tool) {
-  return std::system((std::string("command -v ") + tool + " >/dev/null 2>&1").c_str()) == 0;
-}
-
-fs::path find_image() {
-  std::vector<fs::path> dirs;
-  if (const char* d = std::getenv("ISMC_FIRMWARE_DIR")) dirs.emplace_back(d);
-  dirs.push_back(fs::path(ISMC_BINARY).parent_path().parent_path() / "firmware");
-  dirs.push_back(fs::path(ISMC_SOURCE_DIR) / "build" / "firmware");
-  for (const fs::path& d : dirs)
-    if (fs::exists(d / "ismc-mps2.elf")) return d / "ismc-mps2.elf";
-  return {};
-}
 
 struct QemuRun {
   int exit_code = -1;
@@ -111,8 +98,8 @@ std::string field(const std::vector<std::string>& words, const std::string& name
 class QemuSelftest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    if (!have("qemu-system-arm") || !have("arm-none-eabi-gcc")) return;
-    image_ = find_image();
+    if (!ismc::test::have_program("qemu-system-arm") || !ismc::test::have_program("arm-none-eabi-gcc")) return;
+    image_ = ismc::test::firmware_image();
     if (!image_.empty()) run_ = new QemuRun(boot_selftest(image_));
   }
   static void TearDownTestSuite() {
@@ -120,7 +107,7 @@ class QemuSelftest : public ::testing::Test {
     run_ = nullptr;
   }
   void SetUp() override {
-    if (!have("qemu-system-arm") || !have("arm-none-eabi-gcc")) GTEST_SKIP() << "no qemu-system-arm / arm-none-eabi-gcc";
+    if (!ismc::test::have_program("qemu-system-arm") || !ismc::test::have_program("arm-none-eabi-gcc")) GTEST_SKIP() << "no qemu-system-arm / arm-none-eabi-gcc";
     ASSERT_FALSE(image_.empty()) << "ismc-mps2.elf not found: run `make firmware` (or set ISMC_FIRMWARE_DIR)";
     ASSERT_NE(run_, nullptr);
   }

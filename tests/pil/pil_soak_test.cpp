@@ -13,25 +13,16 @@
 #include "ismc/io/scenario.hpp"
 #include "ismc/pil/pil.hpp"
 #include "pil_soak_checks.hpp"
+#include "firmware_image.hpp"
 
 namespace ismc {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path image() {
-  std::vector<fs::path> dirs;
-  if (const char* d = std::getenv("ISMC_FIRMWARE_DIR")) dirs.emplace_back(d);
-  dirs.push_back(fs::path(ISMC_BINARY).parent_path().parent_path() / "firmware");
-  dirs.push_back(fs::path(ISMC_SOURCE_DIR) / "build" / "firmware");
-  for (const fs::path& d : dirs)
-    if (fs::exists(d / "ismc-mps2.elf")) return d / "ismc-mps2.elf";
-  return {};
-}
-
 TEST(PilSoak, QemuCatchesEveryInjectedFaultAndRecoversFromSilence) {
-  if (std::system("command -v qemu-system-arm >/dev/null 2>&1") != 0) GTEST_SKIP() << "no qemu-system-arm";
-  const fs::path elf = image();
+  if (!ismc::test::have_program("qemu-system-arm")) GTEST_SKIP() << "no qemu-system-arm";
+  const fs::path elf = ismc::test::firmware_image();
   ASSERT_FALSE(elf.empty()) << "qemu-system-arm is installed but no ismc-mps2.elf was built (make firmware)";
   const Scenario sc =
       load_scenario(std::string(ISMC_SOURCE_DIR) + "/examples/iust6r_track.yaml", {"sim.duration=0.4"});

@@ -29,29 +29,18 @@
 #include "ismc/run/run.hpp"
 #include "ismc/drive/adc.hpp"
 #include "ismc/model/iust6r_table.hpp"
+#include "firmware_image.hpp"
 
 namespace ismc {
 namespace {
 
 namespace fs = std::filesystem;
 
-bool have_qemu() { return std::system("command -v qemu-system-arm >/dev/null 2>&1") == 0; }
-
-fs::path find_image() {
-  std::vector<fs::path> dirs;
-  if (const char* d = std::getenv("ISMC_FIRMWARE_DIR")) dirs.emplace_back(d);
-  dirs.push_back(fs::path(ISMC_BINARY).parent_path().parent_path() / "firmware");
-  dirs.push_back(fs::path(ISMC_SOURCE_DIR) / "build" / "firmware");
-  for (const fs::path& d : dirs)
-    if (fs::exists(d / "ismc-mps2.elf")) return d / "ismc-mps2.elf";
-  return {};
-}
-
 class Pil : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!have_qemu()) GTEST_SKIP() << "no qemu-system-arm";
-    elf_ = find_image();
+    if (!ismc::test::have_program("qemu-system-arm")) GTEST_SKIP() << "no qemu-system-arm";
+    elf_ = ismc::test::firmware_image();
     ASSERT_FALSE(elf_.empty()) << "qemu-system-arm is installed but no ismc-mps2.elf was built (make firmware)";
     dir_ = fs::temp_directory_path() / ("ismc_pil_" + std::to_string(::getpid()) + "_" +
                                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
