@@ -306,7 +306,7 @@ bool is_urdf_path(const std::string& path) {
 }
 
 UrdfModel parse_urdf(const std::string& text, const std::string& src, const UrdfOptions& opt) {
-  yaml::check_utf8(text, src);  // names and notes end up in JSON, which holds only UTF-8
+  yaml::check_text(text, src);  // names and notes end up in JSON, which holds only UTF-8; no control bytes
   check_xml_depth(text, src);
   TiXmlDocument doc;
   doc.Parse(text.c_str());

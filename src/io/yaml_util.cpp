@@ -1,5 +1,6 @@
 #include "ismc/io/yaml_util.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <charconv>
@@ -87,6 +88,46 @@ struct TooManyNodes {
   YAML::Mark mark;
 };
 
+/// Raised by the event pass for a scalar (a value or a key) that is not UTF-8 although the text is: yaml-cpp
+/// 0.7 writes the escapes \N (U+0085) and \_ (U+00A0) as the single bytes 0x85 and 0xa0.
+struct NotUtf8Scalar {
+  YAML::Mark mark;
+};
+
+/// The index of the first byte of text that does not start a well-formed UTF-8 character (RFC 3629: the
+/// shortest form only, no surrogates U+D800..U+DFFF, nothing above U+10FFFF), or npos.
+std::size_t first_bad_utf8(std::string_view text) {
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const auto b = static_cast<unsigned char>(text[i]);
+    if (b < 0x80) {
+      ++i;
+      continue;
+    }
+    std::size_t n = 0;
+    unsigned lo = 0x80, hi = 0xBF;
+    if (b >= 0xC2 && b <= 0xDF) n = 1;
+    else if (b == 0xE0) n = 2, lo = 0xA0;
+    else if (b == 0xED) n = 2, hi = 0x9F;
+    else if (b >= 0xE1 && b <= 0xEF) n = 2;
+    else if (b == 0xF0) n = 3, lo = 0x90;
+    else if (b >= 0xF1 && b <= 0xF3) n = 3;
+    else if (b == 0xF4) n = 3, hi = 0x8F;
+    if (n == 0 || i + n >= text.size()) return i;
+    for (std::size_t k = 1; k <= n; ++k) {
+      const auto c = static_cast<unsigned char>(text[i + k]);
+      if (k == 1 ? (c < lo || c > hi) : (c < 0x80 || c > 0xBF)) return i;
+    }
+    i += n + 1;
+  }
+  return std::string_view::npos;
+}
+
+/// A control character no text file of ismc holds: C0 but tab, line feed and carriage return, and DEL
+/// (YAML 1.2 forbids them in a stream, section 5.1, and XML 1.0 the C0 ones; yaml-cpp 0.7 reads a NUL byte as
+/// the start of an escape: "8<NUL>N" becomes the bytes 0x38 0x85).
+bool is_forbidden_control(unsigned char b) { return (b < 0x20 && b != '\t' && b != '\n' && b != '\r') || b == 0x7F; }
+
 /// The event pass of parse(): counts the documents (at most 3 are asked for), notes where each starts and
 /// counts the nodes, without building any. yaml-cpp 0.7 never consumes a ',' where a document or a value
 /// would start ("," or "[a] ,"): its parser then hands out the same empty document again and again from the
@@ -101,7 +142,10 @@ class DocumentScan : public YAML::EventHandler {
   void OnDocumentEnd() override {}
   void OnNull(const YAML::Mark& m, YAML::anchor_t) override { count(m); }
   void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { count(m); }
-  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t, const std::string&) override { count(m); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t, const std::string& value) override {
+    count(m);
+    if (first_bad_utf8(value) != std::string_view::npos) throw NotUtf8Scalar{m};
+  }
   void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
     count(m);
   }
@@ -121,50 +165,31 @@ class DocumentScan : public YAML::EventHandler {
 
 }  // namespace
 
-void check_utf8(std::string_view text, const std::string& source) {
-  std::size_t i = 0;
-  int line = 1;
-  std::size_t line_start = 0;
-  while (i < text.size()) {
-    const auto b = static_cast<unsigned char>(text[i]);
-    if (b < 0x80) {
-      if (b == '\n') {
-        ++line;
-        line_start = i + 1;
-      }
-      ++i;
-      continue;
+void check_text(std::string_view text, const std::string& source) {
+  const std::size_t bad_utf8 = first_bad_utf8(text);
+  std::size_t bad_control = std::string_view::npos;
+  for (std::size_t i = 0; i < std::min(text.size(), bad_utf8); ++i)
+    if (is_forbidden_control(static_cast<unsigned char>(text[i]))) {
+      bad_control = i;
+      break;
     }
-    // RFC 3629: the shortest form only, no surrogates (U+D800..U+DFFF), nothing above U+10FFFF.
-    std::size_t n = 0;
-    unsigned lo = 0x80, hi = 0xBF;
-    if (b >= 0xC2 && b <= 0xDF) n = 1;
-    else if (b == 0xE0) n = 2, lo = 0xA0;
-    else if (b == 0xED) n = 2, hi = 0x9F;
-    else if (b >= 0xE1 && b <= 0xEF) n = 2;
-    else if (b == 0xF0) n = 3, lo = 0x90;
-    else if (b >= 0xF1 && b <= 0xF3) n = 3;
-    else if (b == 0xF4) n = 3, hi = 0x8F;
-    bool good = n > 0;
-    for (std::size_t k = 1; good && k <= n; ++k) {
-      if (i + k >= text.size()) {
-        good = false;
-        break;
-      }
-      const auto c = static_cast<unsigned char>(text[i + k]);
-      good = k == 1 ? (c >= lo && c <= hi) : (c >= 0x80 && c <= 0xBF);
-    }
-    if (!good)
-      throw InputError(ErrorKind::bad_file,
-                       fmt::format("{}:{}: document: expected UTF-8 text, found the byte 0x{:02x} at column {}",
-                                   source, line, b, i - line_start + 1));
-    i += n + 1;
-  }
+  const std::size_t at = std::min(bad_utf8, bad_control);
+  if (at == std::string_view::npos) return;
+  const std::size_t nl = at == 0 ? std::string_view::npos : text.rfind('\n', at - 1);
+  const std::size_t column = at - (nl == std::string_view::npos ? 0 : nl + 1) + 1;
+  const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+  const auto b = static_cast<unsigned char>(text[at]);
+  throw InputError(ErrorKind::bad_file,
+                   at == bad_control
+                       ? fmt::format("{}:{}: document: expected text, found the control character 0x{:02x} at column {}",
+                                     source, line, b, column)
+                       : fmt::format("{}:{}: document: expected UTF-8 text, found the byte 0x{:02x} at column {}",
+                                     source, line, b, column));
 }
 
 Field parse(const std::string& text, const std::string& source) {
   auto src = std::make_shared<const std::string>(source);
-  check_utf8(text, source);
+  check_text(text, source);
   YAML::Node root;
   try {
     DocumentScan scan;
@@ -187,6 +212,10 @@ Field parse(const std::string& text, const std::string& source) {
       second.fail("one document", "more than one document (separated by ---)");
     }
     if (!scan.starts.empty()) root = YAML::Load(text);
+  } catch (const NotUtf8Scalar& e) {
+    refuse_syntax(source, e.mark,
+                  "a string that is not UTF-8 after its escapes (yaml-cpp 0.7 makes \\N and \\_ single bytes)",
+                  "; write the character itself, or \\x85 or \\xa0");
   } catch (const TooManyNodes& e) {
     refuse_syntax(source, e.mark, fmt::format("more than {} nodes (values, lists and mappings) by this line", kMaxNodes));
   } catch (const YAML::Exception& e) {

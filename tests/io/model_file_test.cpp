@@ -255,13 +255,40 @@ TEST(ModelFileRefuses, TextThatIsNotUtf8AtItsLineAndColumn) {
   refused(with("name: test_arm", "name: \xed\xa0\x80"), 1, "document");       // a surrogate
   refused(with("name: test_arm", "name: \xf4\x90\x80\x80"), 1, "document");  // above U+10FFFF
   refused(with("name: test_arm", "name: ab\xe2\x82"), 1, "document");          // cut off
-  // Nor can an escape make such bytes: yaml-cpp refuses a surrogate or a code point above U+10FFFF.
+  // Nor an escape: yaml-cpp refuses a surrogate or a code point above U+10FFFF, and writes \N (U+0085) and \_
+  // (U+00A0) as the single bytes 0x85 and 0xa0, which are refused at the string; \x85 and \xa0 are UTF-8.
   EXPECT_NE(refused(with("name: test_arm", "name: \"\\ud800\""), 1, "document").find("invalid unicode: 55296"),
             std::string::npos);
   EXPECT_NE(refused(with("name: test_arm", "name: \"\\U00110000\""), 1, "document").find("invalid unicode"),
             std::string::npos);
+  for (const char* esc : {"\\N", "\\_"}) {
+    const std::string m = refused(with("name: test_arm", std::string("name: \"arm") + esc + "\""), 1, "document");
+    EXPECT_NE(m.find("a string that is not UTF-8 after its escapes"), std::string::npos) << m;
+    EXPECT_NE(m.find("at column 7"), std::string::npos) << m;
+  }
+  EXPECT_EQ(parse_model(with("name: test_arm", "name: \"arm\\x85\\xa0\""), "ok.yaml").name, "arm\xc2\x85\xc2\xa0");
   EXPECT_EQ(parse_model(with("name: test_arm", "name: \"bras \xc3\xa0 \xe2\x82\xac \xf0\x9f\xa4\x96\""), "ok.yaml").name,
             "bras \xc3\xa0 \xe2\x82\xac \xf0\x9f\xa4\x96");
+}
+
+// A control byte (C0 but tab, line feed and carriage return; DEL) is refused at its line and column: YAML 1.2
+// forbids them, and yaml-cpp 0.7 read a NUL as the start of an escape ("8<NUL>N" gave the bytes 0x38 0x85, found
+// by the sweep_spec fuzz target).
+TEST(ModelFileRefuses, AControlByteAtItsLineAndColumn) {
+  const std::string nul = refused(with("name: test_arm", std::string("name: 8\0N", 9)), 1, "document");
+  EXPECT_NE(nul.find("expected text, found the control character 0x00 at column 8"), std::string::npos) << nul;
+  for (const char* c : {"\x01", "\x1b", "\x7f", "\x0b", "\x0c"}) {
+    const std::string m = refused(with("name: test_arm", std::string("name: a") + c + "b"), 1, "document");
+    EXPECT_NE(m.find("control character"), std::string::npos) << m;
+  }
+  // Tab, line feed and carriage return are text; a CR LF file reads as its LF twin.
+  EXPECT_EQ(parse_model(with("name: test_arm", "name: \"a\tb\""), "ok.yaml").name, "a\tb");
+  std::string crlf;
+  for (char ch : with("name: test_arm", "name: crlf")) {
+    if (ch == '\n') crlf += '\r';
+    crlf += ch;
+  }
+  EXPECT_EQ(parse_model(crlf, "ok.yaml").name, "crlf");
 }
 
 // 10^6 links took 31 s and 4.3 GB before the count was refused: the nodes are counted before any is built.

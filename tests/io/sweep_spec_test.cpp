@@ -150,5 +150,18 @@ TEST(SweepSpec, RefusesAnEmptyGridValueAtItsLine) {
   EXPECT_EQ(ok.overrides(1, 2), std::vector<std::string>{"controller.lambda=2"});
 }
 
+// Found by the sweep_spec fuzz target (tests/fuzz/regressions/sweep_spec/nul-before-n-in-grid-value.yaml): a NUL
+// byte in a grid value, which yaml-cpp 0.7 read as the start of an escape ("8<NUL>N" became the bytes 0x38 0x85),
+// so the spec made an override ("cda=8\x85") that is not UTF-8. Now refused at the byte's line and column.
+TEST(SweepSpec, RefusesTheNulByteTheFuzzerFoundAtItsLine) {
+  const std::string text("scenario: ../exam/l_pt pal)\ngrid:   \n  cda: [8\0N, 04]     #@       #@  WWWW4)\n", 78);
+  const std::string nul = refusal(text);
+  EXPECT_EQ(nul.rfind("spec.yaml:3: document: expected text, found the control character 0x00 at column 10", 0), 0u) << nul;
+  // Written as an escape, the same value is read and made into an override that is UTF-8.
+  const SweepSpec ok = parse("scenario: s\ngrid:\n  cda: [\"8\\x85\", 4]\n");
+  EXPECT_EQ(ok.overrides(0, 1).size(), 1u);
+  EXPECT_NE(refusal("scenario: s\ngrid:\n  cda: [\"8\\N\", 4]\n").find("spec.yaml:3: document"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace ismc

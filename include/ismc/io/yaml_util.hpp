@@ -31,9 +31,11 @@ inline constexpr std::size_t kMaxFileBytes = std::size_t{16} << 20;
 /// Most nodes (scalars, lists, mappings) in one document: a model or a scenario has a few hundred.
 inline constexpr std::size_t kMaxNodes = 100000;
 
-/// Parses one YAML (or JSON) document. Refused with the line (and column): text that is not UTF-8, a syntax
-/// error, a ',' where a document or a value would start (yaml-cpp 0.7 would loop on it), more than kMaxNodes
-/// nodes (counted before any is built) and more than one document. An empty document gives a null root.
+/// Parses one YAML (or JSON) document. Refused with the line (and column): text that is not UTF-8 or holds a
+/// control byte (check_text), a string that is not UTF-8 after its escapes (yaml-cpp 0.7 writes \N and \_
+/// as the single bytes 0x85 and 0xa0), a syntax error, a ',' where a document or a value would start (yaml-cpp
+/// 0.7 would loop on it), more than kMaxNodes nodes (counted before any is built) and more than one document.
+/// An empty document gives a null root.
 Field parse(const std::string& text, const std::string& source);
 
 /// Reads and parses a file; an unreadable or missing file is refused naming the path.
@@ -44,8 +46,10 @@ Field parse_file(const std::string& path);
 std::string read_text_file(const std::string& path, std::string_view what_for);
 
 /// Refuses (bad_file, "SOURCE:LINE: document: expected UTF-8 text, found the byte 0x.. at column C") text that
-/// is not well-formed UTF-8 (RFC 3629: shortest forms, no surrogates, nothing above U+10FFFF).
-void check_utf8(std::string_view text, const std::string& source);
+/// is not well-formed UTF-8 (RFC 3629: shortest forms, no surrogates, nothing above U+10FFFF), and ("expected
+/// text, found the control character 0x.. at column C") a control byte: C0 but tab, line feed and carriage
+/// return, and DEL (YAML 1.2 and XML 1.0 forbid them; yaml-cpp 0.7 reads a NUL as the start of an escape).
+void check_text(std::string_view text, const std::string& source);
 
 /// One node of a parsed document with its file, line (1-based) and path.
 class Field {
