@@ -487,6 +487,10 @@ UrdfModel parse_urdf(const std::string& text, const std::string& src, const Urdf
   at(in, 0) = at(out, 0);
   std::vector<P3> frame(static_cast<std::size_t>(n));  // DH link frame k at q = 0
   for (int k = 0; k < n; ++k) {
+    // x_k is made exactly normal to z_k: between axes that are nearly but not quite parallel the common normal
+    // is ill-conditioned, and x_k came out up to 4e-8 off normal (found by the urdf fuzz target), which left a
+    // tool rotation the model format refuses (orthonormal within 1e-9).
+    at(x, k) = (at(x, k) - at(x, k).dot(at(z, k)) * at(z, k)).normalized();
     M3 R;
     R.col(0) = at(x, k);
     R.col(2) = at(z, k);

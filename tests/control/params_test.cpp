@@ -90,6 +90,17 @@ TEST(ParamTable, FloatStorageRefusesValuesThatOverflowFloat) {
   EXPECT_EQ(p.eps(0), 0.5f);
 }
 
+// A choice row's value beyond long long's range was converted to long long before the range check (undefined
+// behaviour; the firmware fuzz target sent 5.9e20 for "discretization" in a set_param frame). The range comes
+// first now: such a value is refused, and the UBSan tree sees no conversion.
+TEST(ParamTable, AChoiceFarOutOfRangeIsRefusedBeforeAnyConversion) {
+  IsmcParams<float, 6> p;
+  for (const double v : {5.90309e20, -5.90309e20, 1e300, 9.3e18, 0.5, 2.0})
+    EXPECT_EQ(set_param(p, "discretization", 0, v).status, Status::invalid_parameter) << v;
+  EXPECT_TRUE(set_param(p, "discretization", 0, 1.0).ok());
+  EXPECT_EQ(p.discretization(0), 1.0f);
+}
+
 TEST(ParamTable, DefaultsAreThePapersTwoLinkGains) {
   // Section 6.1: SMC K = 10, lambda = 2; ISMC f_b = 250, alpha = 50, beta = 500, gamma = 10, eps = 0.5,
   // lambda = 2.

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <functional>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <optional>
 #include <random>
@@ -298,6 +299,23 @@ void expect_cli_matches_kdl(const std::string& file, const std::string& tip) {
 
 TEST(UrdfModel, ShippedUr5AgreesWithKdlBuiltFromTheSameFile) {
   expect_cli_matches_kdl(std::string(ISMC_SOURCE_DIR) + "/examples/urdf/ur5.urdf", "ee_link");
+}
+
+// Found by the urdf fuzz target (tests/fuzz/regressions/urdf/nearly-parallel-axes.urdf: the shipped UR5 with
+// its joint origins mutated, leaving axes that are parallel but for the rounding of rpy 1.570796325): the common
+// normal between nearly parallel axes came out up to 4e-8 off normal to its axis, so the tool rotation was not
+// orthonormal within the model format's 1e-9 and the written model was refused. The DH frames are made exactly
+// orthonormal; the model reads back to the same text. (Against KDL built from the same file this chain agrees
+// to 7.2e-7 only, where the shipped files agree to 5e-15: docs/reliability.md, "Findings and fixes".)
+TEST(UrdfModel, NearlyParallelAxesGiveAModelThatReadsBack) {
+  const std::string file = std::string(ISMC_SOURCE_DIR) + "/tests/fuzz/regressions/urdf/nearly-parallel-axes.urdf";
+  std::ifstream in(file, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const UrdfModel m = parse_urdf(text, file);
+  const std::string yaml = model_to_yaml(m.robot);
+  EXPECT_EQ(model_to_yaml(parse_model(yaml, "written.yaml")), yaml);
+  // The mutation also closed the robot after joint 4 (a stray </robot>): the chain ends at wrist_1_link.
+  EXPECT_EQ(m.robot.dof(), 4);
 }
 
 TEST(UrdfModel, ShippedPandaWithHandAgreesWithKdlBuiltFromTheSameFile) {

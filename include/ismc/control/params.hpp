@@ -42,8 +42,10 @@ template <typename P> struct ParamInfo {
   constexpr bool admits(double v) const noexcept {
     if (!(v - v == 0.0)) return false;  // NaN or infinity (constexpr-friendly isfinite)
     if (min_open ? !(v > min) : !(v >= min)) return false;
-    if (choices != nullptr && static_cast<double>(static_cast<long long>(v)) != v) return false;
-    return v <= max;
+    if (!(v <= max)) return false;
+    // A choice's index is a whole number; checked after the range, so that the conversion is defined (a value
+    // beyond long long's range is undefined behaviour: found by the firmware fuzz target with 5.9e20).
+    return choices == nullptr || static_cast<double>(static_cast<long long>(v)) == v;
   }
   /// The option named `text` of a choice row, as its index in `index`; false (index unchanged) if none is.
   constexpr bool find_choice(std::string_view text, double& index) const noexcept {
